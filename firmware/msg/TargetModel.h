@@ -1,0 +1,39 @@
+// The box (Target) model as the cognition object believes it, in the world
+// (odometry) frame: x y on the floor, z up, angles counter-clockwise.
+#pragma once
+#include "firmware/msg/message.h"
+
+namespace hakobu::msg {
+
+struct FeaturePoint {
+  float x_mm, y_mm;          // position on the box top, world frame (mm)
+  float sigma_mm;            // 1-sigma position uncertainty (mm)
+  std::uint16_t observations;// views that contributed (count)
+  std::uint8_t valid;        // 1: the real corner/intersection was seen
+  std::uint8_t seen_as;      // bit per role this point was observed as (debug)
+};
+
+struct TargetModel {
+  enum Point : std::uint8_t { kFrontLeft, kFrontRight, kBackLeft, kBackRight,
+                              kFrontIntersection, kBackIntersection, kNumPoints };
+  std::uint32_t frame_number;  // camera frame of the latest contributing view (count)
+  std::uint32_t views;         // views merged into this model (count)
+  std::uint64_t timestamp_us;  // time of the latest contributing view (us)
+  std::uint8_t present;        // 1: a model exists
+  std::uint8_t resolved;       // 1: orientation resolved; 0: ambiguous by 180 deg
+  std::uint8_t rebuilt;        // 1: a flipped orientation was detected and the model rebuilt
+  std::uint8_t reserved;
+  float x_mm, y_mm;            // centre of the box outline in plan, world frame (mm)
+  float orientation_rad;       // heading of the box's front (object-centric +x) (rad)
+  float length_mm, width_mm;   // box outline (mm)
+  float height_mm;             // box height, given (mm)
+  float measured_height_mm;    // box height measured from its sides, 0 if not (mm)
+  float confidence;            // 0..1
+  float front_line_mm;         // length of the front line as seen (mm)
+  float back_line_mm;          // length of the back line as seen (mm)
+  FeaturePoint points[kNumPoints];
+  std::uint32_t reserved2;
+};
+HAKOBU_MESSAGE_TRAITS(TargetModel, 1, 20 + 10 * 4 + 6 * 16 + 4);
+
+}  // namespace hakobu::msg
