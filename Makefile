@@ -60,7 +60,7 @@ target-test: target
 
 ## demo: the simulated ERS-7 models a box, approaches its back and pushes it 40 cm (out/demo/)
 demo: host
-	$(BUILD)/tools/hakobu demo --out out/demo
+	$(BUILD)/bin/hakobu demo --out out/demo
 
 ## bench: benchmarks; prints tables and writes build/bench/*.json
 bench: host target
@@ -72,7 +72,7 @@ ms: host
 
 ## ms-image: a blank 32 MB FAT image like a Sony programming stick (build/ms.img)
 ms-image: host
-	$(BUILD)/tools/hakobu ms image build/ms.img
+	$(BUILD)/bin/hakobu ms image build/ms.img
 
 ## fuzz: run each libFuzzer target for a bounded time (FUZZ_SECONDS, default 60)
 fuzz: .deps-ok

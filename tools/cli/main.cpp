@@ -1,0 +1,52 @@
+// hakobu: the host command.  `hakobu COMMAND [ARGS]`, like git.
+#include <cstdio>
+#include <cstring>
+
+#include "tools/cli/command.h"
+
+namespace hakobu::cli {
+
+static Command* g_commands = nullptr;
+
+bool registerCommand(Command* c) {
+  // Keep the list sorted by name so --help reads well.
+  Command** at = &g_commands;
+  while (*at && std::strcmp((*at)->name, c->name) < 0) at = &(*at)->next;
+  c->next = *at;
+  *at = c;
+  return true;
+}
+
+bool wantsHelp(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) return true;
+  return false;
+}
+
+static void usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: hakobu COMMAND [ARGS]\n"
+               "\n"
+               "hakobu: firmware and host tooling for the Sony AIBO ERS-7.\n"
+               "`hakobu COMMAND --help` describes each command.\n\ncommands:\n");
+  for (Command* c = g_commands; c; c = c->next) std::fprintf(out, "  %-10s %s\n", c->name, c->summary);
+}
+
+}  // namespace hakobu::cli
+
+int main(int argc, char** argv) {
+  using namespace hakobu::cli;
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  if (std::strcmp(argv[1], "-h") == 0 || std::strcmp(argv[1], "--help") == 0 ||
+      std::strcmp(argv[1], "help") == 0) {
+    usage(stdout);
+    return 0;
+  }
+  for (Command* c = g_commands; c; c = c->next)
+    if (std::strcmp(c->name, argv[1]) == 0) return c->run(argc - 1, argv + 1);
+  std::fprintf(stderr, "hakobu: '%s' is not a command; see 'hakobu --help'\n", argv[1]);
+  return 2;
+}
