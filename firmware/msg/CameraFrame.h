@@ -16,6 +16,6 @@ struct CameraFrame {
   const std::uint8_t* band(int b, int y) const { return data + y * ers7::kRowStride + b * ers7::kImageWidth; }
   std::uint8_t* band(int b, int y) { return data + y * ers7::kRowStride + b * ers7::kImageWidth; }
 };
-HAKOBU_MESSAGE_TRAITS(CameraFrame, 1, 16 + ers7::kFrameBytes);
+HAKOBU_MESSAGE_TRAITS_NAMED(CameraFrame, "OFbkImageVectorData", 1, 16 + ers7::kFrameBytes);
 
 }  // namespace hakobu::msg

@@ -13,6 +13,6 @@ struct EffectorCommand {
   std::uint32_t clipped;         // joint values clipped to limits in this message (count)
   std::int32_t joint_urad[ers7::kMaxFramesPerEffectorMessage][ers7::kNumJoints];  // (urad)
 };
-HAKOBU_MESSAGE_TRAITS(EffectorCommand, 1, 24 + 16 * 15 * 4);
+HAKOBU_MESSAGE_TRAITS_NAMED(EffectorCommand, "OCommandVectorData", 1, 24 + 16 * 15 * 4);
 
 }  // namespace hakobu::msg

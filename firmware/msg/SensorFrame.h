@@ -17,6 +17,6 @@ struct SensorFrame {
   std::uint16_t reserved;
   std::uint32_t reserved2;
 };
-HAKOBU_MESSAGE_TRAITS(SensorFrame, 1, 16 + 4 * 15 * 4 + 12 + 12);
+HAKOBU_MESSAGE_TRAITS_NAMED(SensorFrame, "OSensorFrameVectorData", 1, 16 + 4 * 15 * 4 + 12 + 12);
 
 }  // namespace hakobu::msg

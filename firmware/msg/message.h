@@ -12,13 +12,19 @@
 // Declares the static facts of message TYPE and checks its layout.
 // SIZE is the expected sizeof in bytes: a change of layout must be deliberate
 // (bump the version and the size together).
-#define HAKOBU_MESSAGE_TRAITS(TYPE, VERSION, SIZE)                                 \
+#define HAKOBU_MESSAGE_TRAITS(TYPE, VERSION, SIZE) HAKOBU_MESSAGE_TRAITS_NAMED(TYPE, #TYPE, VERSION, SIZE)
+
+// As above, with the data name given: the messages that cross to
+// OVirtualRobotComm carry OPEN-R's data names (OFbkImageVectorData,
+// OSensorFrameVectorData, OCommandVectorData) so the same CONNECT.CFG
+// wires the robot and the host.
+#define HAKOBU_MESSAGE_TRAITS_NAMED(TYPE, NAME, VERSION, SIZE)                     \
   static_assert(std::is_trivially_copyable<TYPE>::value, #TYPE " must be plain data"); \
   static_assert(std::is_standard_layout<TYPE>::value, #TYPE " must be standard layout"); \
   static_assert(sizeof(TYPE) == (SIZE), #TYPE " changed size: bump its version");   \
   template <>                                                                       \
   struct MessageTraits<TYPE> {                                                      \
-    static constexpr const char* kName = #TYPE;                                     \
+    static constexpr const char* kName = NAME;                                      \
     static constexpr std::uint16_t kVersion = (VERSION);                            \
     static constexpr std::size_t kSize = (SIZE);                                    \
   }

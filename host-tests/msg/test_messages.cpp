@@ -29,6 +29,13 @@ TEST(Messages, FindByDataName) {
   EXPECT_EQ(findMessage("LineSetX"), nullptr);
 }
 
+TEST(Messages, RobotCommMessagesCarryOpenRDataNames) {
+  EXPECT_STREQ(MessageTraits<CameraFrame>::kName, "OFbkImageVectorData");
+  EXPECT_STREQ(MessageTraits<SensorFrame>::kName, "OSensorFrameVectorData");
+  EXPECT_STREQ(MessageTraits<EffectorCommand>::kName, "OCommandVectorData");
+  EXPECT_NE(findMessage("OFbkImageVectorData"), nullptr);
+}
+
 TEST(Messages, CameraFrameBandAddressing) {
   static CameraFrame f;
   std::memset(&f, 0, sizeof f);
