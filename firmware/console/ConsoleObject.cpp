@@ -1,0 +1,25 @@
+#include "firmware/console/ConsoleObject.h"
+
+namespace hakobu::console {
+
+ConsoleObject::ConsoleObject() : hal::Object(kName) {
+  console_.setRequestSink(this);
+  console_.watch(this);
+}
+
+void ConsoleObject::onLines(const msg::LineSet& m) {
+  console_.onLines(m);
+  lines_.assertReady();
+}
+
+void ConsoleObject::onTarget(const msg::TargetModel& m) {
+  console_.onTarget(m);
+  target_.assertReady();
+}
+
+void ConsoleObject::onEvent(const msg::PilotEvent& m) {
+  console_.onEvent(m);
+  event_.assertReady();
+}
+
+}  // namespace hakobu::console

@@ -1,0 +1,44 @@
+// The Console object: the telnet debug console as an OPEN-R object.
+//
+//   observes  Lines   LineSet      (Vision)     newest wins, depth 1
+//   observes  Target  TargetModel  (Cognition)  newest wins, depth 1
+//   observes  Event   PilotEvent   (Cognition)  reject, depth 8
+//   subject   Request PilotRequest (Cognition)  refused requests are reported
+//
+// The transport (hal/host/tcp_console on the host, hal/openr's ANT server on
+// the robot) talks to sessions(); commands become PilotRequests on Request,
+// and status/model/seg read what the observers last received.
+#pragma once
+
+#include "firmware/console/console.h"
+#include "hal/object.h"
+
+namespace hakobu::console {
+
+class ConsoleObject : public hal::Object, private RequestSink {
+ public:
+  static constexpr const char* kName = "Console";
+  ConsoleObject();
+
+  Sessions& sessions() { return console_; }
+  Console& console() { return console_; }
+
+ private:
+  bool send(const msg::PilotRequest& r) override { return request_.send(r); }
+  void onLines(const msg::LineSet& m);
+  void onTarget(const msg::TargetModel& m);
+  void onEvent(const msg::PilotEvent& m);
+
+  // Ports, in stub.cfg order.
+  hal::Subject<msg::PilotRequest> request_{this, "Request"};
+  hal::Observer<msg::LineSet> lines_{this, "Lines", &ConsoleObject::onLines,
+                                     hal::Overflow::kNewestWins, 1};
+  hal::Observer<msg::TargetModel> target_{this, "Target", &ConsoleObject::onTarget,
+                                          hal::Overflow::kNewestWins, 1};
+  hal::Observer<msg::PilotEvent> event_{this, "Event", &ConsoleObject::onEvent,
+                                        hal::Overflow::kReject, 8};
+
+  Console console_;
+};
+
+}  // namespace hakobu::console
