@@ -1,0 +1,256 @@
+// Merging views into one world-frame model: weighting, validity rules,
+// outliers, flips, relabelling, and that merging beats a single view.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "host-tests/cognition/synthetic_box.h"
+#include "vision/target_infer.h"
+#include "vision/target_merge.h"
+
+using namespace hakobu;
+using namespace hakobu::vision;
+using control::Pose2D;
+using test::Box;
+using test::Sight;
+using test::Window;
+
+namespace {
+
+constexpr float kInf = 1e4f;
+constexpr float kPiF = 3.14159265f;
+
+Window rect(float x0, float x1, float y0, float y1) {
+  Window w;
+  w.x0 = x0; w.x1 = x1; w.y0 = y0; w.y1 = y1;
+  return w;
+}
+
+// The world box as the robot at `robot` (world_from_ego) sees it.
+Box inEgo(const Box& world, const Pose2D& robot) {
+  Box b = world;
+  const Eigen::Vector2d c = robot.inverseTransform({world.cx, world.cy});
+  b.cx = static_cast<float>(c.x());
+  b.cy = static_cast<float>(c.y());
+  b.heading = normalizeAngle(world.heading - static_cast<float>(robot.theta));
+  return b;
+}
+
+TargetEstimate see(const TargetSpec& spec, const Box& world, const Pose2D& robot, const Sight& s,
+                   float noise = 0, std::mt19937* rng = nullptr) {
+  TargetEstimate e;
+  inferTarget(test::render(spec, inEgo(world, robot), s, noise, rng), spec, &e);
+  return e;
+}
+
+// A robot 600 mm from the box centre at bearing b (from the box), facing it.
+Pose2D around(const Box& box, float b, float r = 600) {
+  const double x = box.cx + r * std::cos(b), y = box.cy + r * std::sin(b);
+  return Pose2D(x, y, b + kPiF);
+}
+
+Box worldBox() {
+  Box b;
+  b.cx = 1000;
+  b.cy = 400;
+  b.heading = 0.7f;
+  b.length = 280;
+  b.width = 140;
+  return b;
+}
+
+float median(std::vector<float> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0f : v[v.size() / 2];
+}
+
+}  // namespace
+
+TEST(Merge, ALookAroundBeatsTheMedianSingleView) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  std::mt19937 rng(7);
+  TargetTracker tracker(spec);
+  std::vector<float> len_err, wid_err, head_err;
+  for (int i = 0; i < 24; ++i) {
+    const Pose2D robot = around(box, box.heading + 0.26f * i - 1.5f);
+    const TargetEstimate v = see(spec, box, robot, Sight::all(Window{}), 6.0f, &rng);
+    ASSERT_TRUE(v.present);
+    if (v.length_known) len_err.push_back(std::fabs(v.length_mm - box.length));
+    if (v.width_known) wid_err.push_back(std::fabs(v.width_mm - box.width));
+    head_err.push_back(test::angleDiff(v.heading_rad + static_cast<float>(robot.theta), box.heading));
+    const MergeResult r = tracker.merge(v, robot);
+    EXPECT_TRUE(r == MergeResult::kFirst || r == MergeResult::kMerged) << mergeResultName(r);
+  }
+  const TargetEstimate& m = tracker.model();
+  ASSERT_EQ(m.orientation, OrientationState::kResolved);
+  const float ml = std::fabs(m.length_mm - box.length), mw = std::fabs(m.width_mm - box.width);
+  const float mh = test::angleDiff(m.heading_rad, box.heading);
+  std::printf("single-view median error: length %.2f mm, width %.2f mm, heading %.3f deg\n",
+              median(len_err), median(wid_err), median(head_err) * 57.2958f);
+  std::printf("merged error:             length %.2f mm, width %.2f mm, heading %.3f deg\n", ml, mw,
+              mh * 57.2958f);
+  EXPECT_LT(ml, median(len_err));
+  EXPECT_LT(mw, median(wid_err));
+  EXPECT_LT(mh, median(head_err));
+  EXPECT_NEAR(m.centre.x, box.cx, 5);
+  EXPECT_NEAR(m.centre.y, box.cy, 5);
+  EXPECT_EQ(tracker.views(), 24u);
+  for (const Feature& f : m.points) {
+    EXPECT_TRUE(f.valid);
+    EXPECT_GT(f.observations, 10);
+    EXPECT_LT(f.sigma_mm, 5.0f / std::sqrt(10.0f));
+  }
+}
+
+TEST(Merge, ValidReplacesInvalidAndInvalidNeverShrinks) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  const Pose2D robot = around(box, box.heading);
+  TargetTracker t(spec);
+  // Left part of the box out of view: the left ends are cut at y = 40.
+  t.merge(see(spec, box, robot, Sight::all(rect(-kInf, kInf, -kInf, 40))), robot);
+  ASSERT_TRUE(t.present());
+  const Vec2 yh = rot90(unitFromAngle(box.heading));
+  const auto along = [&](FeatureId id) {
+    return dot(t.model().points[id].p - Vec2{box.cx, box.cy}, yh);
+  };
+  EXPECT_FALSE(t.model().points[kFrontLeft].valid);
+  EXPECT_NEAR(along(kFrontLeft), 40, 0.5f);
+  EXPECT_FALSE(t.model().length_known);
+  // A view that saw less of the line does not shrink it.
+  t.merge(see(spec, box, robot, Sight::all(rect(-kInf, kInf, -kInf, -10))), robot);
+  EXPECT_NEAR(along(kFrontLeft), 40, 0.5f);
+  // One that saw farther extends it.
+  t.merge(see(spec, box, robot, Sight::all(rect(-kInf, kInf, -kInf, 90))), robot);
+  EXPECT_NEAR(along(kFrontLeft), 90, 0.5f);
+  EXPECT_FALSE(t.model().points[kFrontLeft].valid);
+  // The real end replaces the extent.
+  t.merge(see(spec, box, robot, Sight::all(rect(-kInf, kInf, -20, kInf))), robot);
+  EXPECT_TRUE(t.model().points[kFrontLeft].valid);
+  EXPECT_NEAR(along(kFrontLeft), box.length / 2 - spec.end_inset_mm, 0.5f);
+  EXPECT_TRUE(t.model().length_known);
+  EXPECT_NEAR(t.model().length_mm, box.length, 0.5f);
+  // And a later cut view leaves the valid end alone.
+  t.merge(see(spec, box, robot, Sight::all(rect(-kInf, kInf, -kInf, 0))), robot);
+  EXPECT_NEAR(along(kFrontLeft), box.length / 2 - spec.end_inset_mm, 0.5f);
+}
+
+TEST(Merge, WeightsByUncertainty) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  const Pose2D robot = around(box, box.heading);
+  TargetTracker t(spec);
+  TargetEstimate good = see(spec, box, robot, Sight::all(Window{}));
+  TargetEstimate poor = good;
+  for (Feature& f : good.points) f.sigma_mm = 2;
+  for (Feature& f : poor.points) {
+    f.sigma_mm = 20;
+    f.p = f.p + Vec2{15, 0};
+  }
+  t.merge(good, robot);
+  t.merge(poor, robot);
+  // 1/4 against 1/400: the poor view moves the points by 15/101 mm.
+  const Vec2 truth = transformEstimate(good, robot).points[kFrontLeft].p;
+  EXPECT_LT(norm(t.model().points[kFrontLeft].p - truth), 0.5f);
+  EXPECT_GT(norm(t.model().points[kFrontLeft].p - truth), 0.05f);
+}
+
+TEST(Merge, RejectsOutlierPoints) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  const Pose2D robot = around(box, box.heading);
+  TargetTracker t(spec);
+  const TargetEstimate v = see(spec, box, robot, Sight::all(Window{}));
+  t.merge(v, robot);
+  t.merge(v, robot);
+  const Vec2 before = t.model().points[kBackRight].p;
+  TargetEstimate bad = v;
+  const Vec2 yh = rot90(unitFromAngle(bad.heading_rad));
+  bad.points[kBackRight].p = bad.points[kBackRight].p + 100.0f * yh;   // a noisy end
+  EXPECT_EQ(t.merge(bad, robot), MergeResult::kMerged);
+  EXPECT_EQ(t.rejectedPoints(), 1u);
+  EXPECT_LT(norm(t.model().points[kBackRight].p - before), 0.01f);
+}
+
+TEST(Merge, AFlippedViewIsNotBelievedAndRepeatedFlipsRebuild) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  TargetTracker t(spec);
+  for (int i = 0; i < 3; ++i) {
+    const Pose2D robot = around(box, box.heading + 0.2f * i);
+    t.merge(see(spec, box, robot, Sight::all(Window{})), robot);
+  }
+  ASSERT_EQ(t.model().orientation, OrientationState::kResolved);
+  const float heading = t.model().heading_rad;
+  const Pose2D robot = around(box, box.heading);
+  TargetEstimate flipped = see(spec, box, robot, Sight::all(Window{}));
+  flipEstimate(spec, &flipped);   // a confident but wrong left/right
+  ASSERT_EQ(flipped.orientation, OrientationState::kResolved);
+  EXPECT_EQ(t.merge(flipped, robot), MergeResult::kRejectedFlip);
+  EXPECT_EQ(t.merge(flipped, robot), MergeResult::kRejectedFlip);
+  EXPECT_LT(test::angleDiff(t.model().heading_rad, heading), 1e-3f);
+  // A good view in between resets the count.
+  EXPECT_EQ(t.merge(see(spec, box, robot, Sight::all(Window{})), robot), MergeResult::kMerged);
+  EXPECT_EQ(t.merge(flipped, robot), MergeResult::kRejectedFlip);
+  EXPECT_EQ(t.merge(flipped, robot), MergeResult::kRejectedFlip);
+  EXPECT_EQ(t.rebuilds(), 0u);
+  EXPECT_EQ(t.merge(flipped, robot), MergeResult::kRebuilt);
+  EXPECT_EQ(t.rebuilds(), 1u);
+  EXPECT_EQ(t.views(), 1u);
+}
+
+TEST(Merge, AnUnresolvedModelIsRelabelledByAResolvedView) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  // From behind the box the front line alone is in view: the guess (box
+  // beyond the line) is wrong here.
+  const Pose2D robot = around(box, box.heading + kPiF, 500);
+  const Sight front_only = Sight::all(Window{}).hide(LineRole::kBack).hide(LineRole::kSide);
+  TargetTracker t(spec);
+  t.merge(see(spec, box, robot, front_only), robot);
+  ASSERT_EQ(t.model().orientation, OrientationState::kUnresolved);
+  EXPECT_GT(test::angleDiff(t.model().heading_rad, box.heading), 3.0f);
+  const Pose2D r2 = around(box, box.heading + 0.3f);
+  EXPECT_EQ(t.merge(see(spec, box, r2, Sight::all(Window{})), r2), MergeResult::kRelabelled);
+  EXPECT_EQ(t.model().orientation, OrientationState::kResolved);
+  EXPECT_LT(test::angleDiff(t.model().heading_rad, box.heading), 0.01f);
+  EXPECT_NEAR(t.model().length_mm, box.length, 0.5f);
+  EXPECT_NEAR(t.model().centre.x, box.cx, 0.5f);
+}
+
+TEST(Merge, LinesFromDifferentViewsResolveTheOrientation) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  const Pose2D robot = around(box, box.heading + 0.4f);
+  TargetTracker t(spec);
+  t.merge(see(spec, box, robot, Sight::all(Window{}).hide(LineRole::kBack).hide(LineRole::kSide)), robot);
+  EXPECT_EQ(t.model().orientation, OrientationState::kUnresolved);
+  const MergeResult r =
+      t.merge(see(spec, box, robot, Sight::all(Window{}).hide(LineRole::kFront).hide(LineRole::kSide)), robot);
+  EXPECT_TRUE(r == MergeResult::kMerged || r == MergeResult::kRelabelled) << mergeResultName(r);
+  EXPECT_EQ(t.model().orientation, OrientationState::kResolved) << t.model().why;
+  EXPECT_LT(test::angleDiff(t.model().heading_rad, box.heading), 0.01f);
+  EXPECT_NEAR(t.model().width_mm, box.width, 0.5f);
+}
+
+TEST(Merge, ABoxThatMovedIsRebuilt) {
+  const TargetSpec spec = test::defaultSpec();
+  Box box = worldBox();
+  const Pose2D robot = around(box, box.heading);
+  TargetTracker t(spec);
+  t.merge(see(spec, box, robot, Sight::all(Window{})), robot);
+  t.merge(see(spec, box, robot, Sight::all(Window{})), robot);
+  box.cx += 150 * std::cos(box.heading);   // pushed along its +x
+  box.cy += 150 * std::sin(box.heading);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(t.merge(see(spec, box, robot, Sight::all(Window{})), robot), MergeResult::kRejectedOutlier);
+  }
+  EXPECT_EQ(t.merge(see(spec, box, robot, Sight::all(Window{})), robot), MergeResult::kRebuilt);
+  EXPECT_NEAR(t.model().centre.x, box.cx, 0.5f);
+  t.reset();
+  EXPECT_FALSE(t.present());
+}
