@@ -22,7 +22,7 @@ struct TargetModel {
   std::uint8_t present;        // 1: a model exists
   std::uint8_t resolved;       // 1: orientation resolved; 0: ambiguous by 180 deg
   std::uint8_t rebuilt;        // 1: a flipped orientation was detected and the model rebuilt
-  std::uint8_t reserved;
+  std::uint8_t measured;       // kLengthMeasured | kWidthMeasured | kCentreLocated (v2)
   float x_mm, y_mm;            // centre of the box outline in plan, world frame (mm)
   float orientation_rad;       // heading of the box's front (object-centric +x) (rad)
   float length_mm, width_mm;   // box outline (mm)
@@ -32,8 +32,14 @@ struct TargetModel {
   float front_line_mm;         // length of the front line as seen (mm)
   float back_line_mm;          // length of the back line as seen (mm)
   FeaturePoint points[kNumPoints];
-  std::uint32_t reserved2;
+  std::uint8_t cues;           // inference cues used, vision::Cue bits (v2)
+  std::uint8_t missing;        // bit per Point not yet valid (v2)
+  std::uint8_t unseeable;      // bit per Point view planning cannot see from here (v2)
+  std::uint8_t view_status;    // vision::ViewPlan::Status: 0 none, 1 looking, 2 complete, 3 stuck (v2)
+  static constexpr std::uint8_t kLengthMeasured = 1;  // both ends of a line seen
+  static constexpr std::uint8_t kWidthMeasured = 2;   // both front and back lines seen
+  static constexpr std::uint8_t kCentreLocated = 4;   // centre placed (measured or from the model's size)
 };
-HAKOBU_MESSAGE_TRAITS(TargetModel, 1, 20 + 10 * 4 + 6 * 16 + 4);
+HAKOBU_MESSAGE_TRAITS(TargetModel, 2, 20 + 10 * 4 + 6 * 16 + 4);
 
 }  // namespace hakobu::msg

@@ -1,0 +1,193 @@
+#include "firmware/cognition/CognitionObject.h"
+
+#include <cmath>
+
+#include "vision/target_infer.h"
+
+namespace hakobu::cognition {
+namespace {
+
+vision::TargetSpec defaultSpec() {
+  vision::TargetSpec s;
+  msg::setText(s.front, "pink");
+  msg::setText(s.back, "blue");
+  msg::setText(s.side, "yellow");
+  s.height_mm = 90;
+  s.tape_width_mm = 20;
+  s.end_inset_mm = 10;
+  s.edge_inset_mm = 5;
+  return s;
+}
+
+}  // namespace
+
+msg::TargetModel toMessage(const vision::TargetEstimate& m, const vision::TargetSpec& spec) {
+  msg::TargetModel t{};
+  t.present = m.present ? 1 : 0;
+  t.resolved = m.orientation == vision::OrientationState::kResolved ? 1 : 0;
+  t.measured = static_cast<std::uint8_t>((m.length_known ? msg::TargetModel::kLengthMeasured : 0) |
+                                         (m.width_known ? msg::TargetModel::kWidthMeasured : 0) |
+                                         (m.centre_known ? msg::TargetModel::kCentreLocated : 0));
+  t.x_mm = m.centre.x;
+  t.y_mm = m.centre.y;
+  t.orientation_rad = m.heading_rad;
+  t.length_mm = m.length_mm;
+  t.width_mm = m.width_mm;
+  t.height_mm = spec.height_mm;
+  t.front_line_mm = m.line_mm[0];
+  t.back_line_mm = m.line_mm[1];
+  t.cues = m.cues;
+  for (int i = 0; i < vision::kNumFeatures; ++i) {
+    const vision::Feature& f = m.points[i];
+    msg::FeaturePoint& p = t.points[i];
+    p.x_mm = f.p.x;
+    p.y_mm = f.p.y;
+    p.sigma_mm = f.sigma_mm;
+    p.observations = f.observations;
+    p.valid = f.valid ? 1 : 0;
+    p.seen_as = f.seen_as;
+    if (!f.valid) t.missing = static_cast<std::uint8_t>(t.missing | (1u << i));
+  }
+  return t;
+}
+
+CognitionObject::CognitionObject()
+    : hal::Object(kName), spec_(defaultSpec()), tracker_(spec_), planner_(spec_) {}
+
+void CognitionObject::setTarget(const vision::TargetSpec& spec, const vision::RoleTable& roles) {
+  spec_ = spec;
+  roles_ = roles;
+  have_target_ = true;
+  tracker_ = vision::TargetTracker(spec_);
+  planner_ = vision::ViewPlanner(spec_);
+  looking_ = false;
+}
+
+control::Pose2D CognitionObject::poseAt(std::uint64_t t_us) const {
+  if (odo_count_ == 0) return control::Pose2D();
+  // Oldest to newest: entries odo_next_ - odo_count_ .. odo_next_ - 1.
+  const msg::Odometry* prev = nullptr;
+  for (int k = odo_count_; k >= 1; --k) {
+    const msg::Odometry& o = odo_[(odo_next_ - k + kOdoHistory) % kOdoHistory];
+    if (o.timestamp_us >= t_us) {
+      if (!prev || o.timestamp_us == prev->timestamp_us) return control::Pose2D(o.x_mm, o.y_mm, o.theta_rad);
+      const double a = double(t_us - prev->timestamp_us) / double(o.timestamp_us - prev->timestamp_us);
+      const double dth = control::angleDiff(o.theta_rad, prev->theta_rad);
+      return control::Pose2D(prev->x_mm + a * (o.x_mm - prev->x_mm), prev->y_mm + a * (o.y_mm - prev->y_mm),
+                             prev->theta_rad + a * dth);
+    }
+    prev = &o;
+  }
+  return control::Pose2D(prev->x_mm, prev->y_mm, prev->theta_rad);   // newer than all: the latest
+}
+
+void CognitionObject::onOdometry(const msg::Odometry& m) {
+  odo_[odo_next_] = m;
+  odo_next_ = (odo_next_ + 1) % kOdoHistory;
+  if (odo_count_ < kOdoHistory) ++odo_count_;
+  if (pilot_) {
+    pilot_->onOdometry(m);
+    pilot_->tick(m.timestamp_us);
+    drainPilot();
+  }
+}
+
+void CognitionObject::onStatus(const msg::WaypointStatus& m) {
+  if (pilot_) {
+    pilot_->onWaypointStatus(m);
+    pilot_->tick(m.timestamp_us);
+    drainPilot();
+  }
+}
+
+void CognitionObject::onRequest(const msg::PilotRequest& m) {
+  const std::uint64_t now = nowUs();
+  if (pilot_) {
+    if (m.kind == msg::PilotRequest::kStop) pilot_->stop(now);
+    else pilot_->request(m, now);
+    drainPilot();
+    return;
+  }
+  msg::PilotEvent e{};
+  e.timestamp_us = now;
+  e.request_id = m.request_id;
+  e.result = msg::PilotEvent::kFailure;
+  e.reason = msg::PilotEvent::kBadRequest;
+  msg::setText(e.text, "no pilot in this cognition object");
+  if (!event_.send(e)) ++counters_.send_failures;
+}
+
+void CognitionObject::drainPilot() {
+  if (!pilot_) return;
+  msg::WaypointQueue q;
+  while (pilot_->popWaypoints(&q)) {
+    if (!waypoints_.send(q)) ++counters_.send_failures;
+  }
+  msg::HeadCommand h;
+  while (pilot_->popHead(&h)) {
+    if (!head_.send(h)) ++counters_.send_failures;
+    else ++counters_.head_commands;
+  }
+  msg::PilotEvent e;
+  while (pilot_->popEvent(&e)) {
+    if (!event_.send(e)) ++counters_.send_failures;
+  }
+}
+
+void CognitionObject::onLines(const msg::LineSet& m) {
+  ++counters_.lines;
+  vision::PlaneView v;
+  if (!projector_ || !have_target_) {
+    ++counters_.unprojected;
+  } else {
+    projector_->project(m, roles_, spec_.height_mm, &v);
+  }
+  processView(v, m.frame_number, m.timestamp_us);
+}
+
+void CognitionObject::processView(const vision::PlaneView& v, std::uint32_t frame, std::uint64_t t_us) {
+  vision::inferTarget(v, spec_, &view_);
+  if (view_.present) {
+    ++counters_.views;
+    if (odo_count_ == 0) ++counters_.no_odometry;
+    tracker_.merge(view_, poseAt(t_us));
+  }
+  if (planning_ && aimer_ && !(pilot_ && pilot_->busy())) planHead();
+  msg::TargetModel t = toMessage(tracker_.model(), spec_);
+  t.frame_number = frame;
+  t.timestamp_us = t_us;
+  t.views = tracker_.views();
+  t.rebuilt = tracker_.rebuilds() ? 1 : 0;
+  t.confidence = tracker_.confidence();
+  t.unseeable = plan_.unseeable;
+  t.view_status = static_cast<std::uint8_t>(plan_.status);
+  if (!target_.send(t)) ++counters_.send_failures;
+  if (pilot_) {
+    pilot_->onTarget(t);
+    pilot_->tick(t_us);
+    drainPilot();
+  }
+}
+
+void CognitionObject::planHead() {
+  const control::Pose2D robot = poseAt(~std::uint64_t{0});
+  if (looking_ && ++frames_on_look_ < look_frames_) return;   // let the head get there and look
+  if (looking_) {
+    planner_.looked(plan_.point, tracker_.model().points[plan_.point].valid);
+    looking_ = false;
+  }
+  plan_ = planner_.plan(tracker_.model(), robot, *aimer_);
+  if (plan_.status != vision::ViewPlan::Status::kLook) return;
+  msg::HeadCommand h{};
+  h.mode = msg::HeadCommand::kAngles;
+  h.sequence = ++head_seq_;
+  h.tilt_rad = plan_.head.tilt_rad;
+  h.pan_rad = plan_.head.pan_rad;
+  h.nod_rad = plan_.head.nod_rad;
+  if (head_.send(h)) ++counters_.head_commands;
+  else ++counters_.send_failures;
+  looking_ = true;
+  frames_on_look_ = 0;
+}
+
+}  // namespace hakobu::cognition

@@ -1,0 +1,133 @@
+// The Cognition object: builds the box (Target) model from the lines vision
+// sees, plans where to look next, and hosts the Pilot.
+//
+//   observes  Lines     LineSet         (Vision)      newest wins, depth 2
+//   observes  Odometry  Odometry        (Locomotion)  newest wins, depth 4
+//   observes  Status    WaypointStatus  (Locomotion)  reject, depth 8
+//   observes  Request   PilotRequest    (Console)     reject, depth 4
+//   subject   Target    TargetModel     every LineSet, world (odometry) frame
+//   subject   Head      HeadCommand     view planning (or the Pilot's looks)
+//   subject   Waypoints WaypointQueue   the Pilot's short walks
+//   subject   Event     PilotEvent      one per Pilot request
+//
+// Per LineSet: project (vision/target_project.h) -> infer one view
+// (vision/target_infer.h) -> merge at the odometry pose of the exposure
+// (vision/target_merge.h) -> publish TargetModel -> when the Pilot does not
+// own the head, plan the next look (vision/target_view.h) -> HeadCommand.
+//
+// The Pilot (control/pilot*) plugs in through PilotSeam: setPilot() hands
+// the object one; without a Pilot, requests end at once in a failure event
+// saying so.  The projector and the head aimer are interfaces as well, so
+// tests and tools can run the object on plane-level inputs.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/msg/all.h"
+#include "hal/object.h"
+#include "vision/target_merge.h"
+#include "vision/target_project.h"
+#include "vision/target_spec.h"
+#include "vision/target_view.h"
+
+namespace hakobu::cognition {
+
+// What the cognition object needs of a Pilot (control/pilot.h provides it).
+class PilotSeam {
+ public:
+  virtual ~PilotSeam() = default;
+  virtual bool request(const msg::PilotRequest& r, std::uint64_t now_us) = 0;
+  virtual void stop(std::uint64_t now_us) = 0;
+  virtual void onOdometry(const msg::Odometry& o) = 0;
+  virtual void onTarget(const msg::TargetModel& m) = 0;
+  virtual void onWaypointStatus(const msg::WaypointStatus& s) = 0;
+  virtual void tick(std::uint64_t now_us) = 0;
+  virtual bool popWaypoints(msg::WaypointQueue* out) = 0;
+  virtual bool popHead(msg::HeadCommand* out) = 0;
+  virtual bool popEvent(msg::PilotEvent* out) = 0;
+  virtual bool busy() const = 0;   // a request is running (it owns the head)
+};
+
+// The TargetModel message for a model (world frame).
+msg::TargetModel toMessage(const vision::TargetEstimate& m, const vision::TargetSpec& spec);
+
+struct CognitionCounters {
+  std::uint32_t lines = 0;          // LineSets received
+  std::uint32_t views = 0;          // LineSets that showed the box
+  std::uint32_t unprojected = 0;    // LineSets dropped: no projector or roles yet
+  std::uint32_t no_odometry = 0;    // views merged without any odometry (pose taken as origin)
+  std::uint32_t head_commands = 0;  // HeadCommands sent
+  std::uint32_t send_failures = 0;  // sends refused by an observer
+};
+
+class CognitionObject : public hal::Object {
+ public:
+  static constexpr const char* kName = "Cognition";
+  CognitionObject();
+
+  // The box's spec and the colour roles (.col names matched by bindRoles).
+  void setTarget(const vision::TargetSpec& spec, const vision::RoleTable& roles);
+  void setProjector(const vision::LineProjector* p) { projector_ = p; }
+  void setAimer(const vision::HeadAimer* a) { aimer_ = a; }
+  void setPilot(PilotSeam* p) { pilot_ = p; }
+  // View planning on/off (on by default); the Pilot owns the head while busy.
+  void setPlanning(bool on) { planning_ = on; }
+  // LineSets the head holds a planned look before it counts as done.
+  void setLookFrames(int n) { look_frames_ = n; }
+
+  const vision::TargetTracker& tracker() const { return tracker_; }
+  vision::TargetTracker& tracker() { return tracker_; }
+  const vision::ViewPlan& lastPlan() const { return plan_; }
+  const vision::TargetEstimate& lastView() const { return view_; }
+  const CognitionCounters& counters() const { return counters_; }
+
+  // The plane-level entry (what onLines does after projection): one view at
+  // exposure time t_us.
+  void processView(const vision::PlaneView& v, std::uint32_t frame, std::uint64_t t_us);
+
+ private:
+  void onLines(const msg::LineSet& m);
+  void onOdometry(const msg::Odometry& m);
+  void onStatus(const msg::WaypointStatus& m);
+  void onRequest(const msg::PilotRequest& m);
+  void drainPilot();
+  void planHead();
+  control::Pose2D poseAt(std::uint64_t t_us) const;
+
+  // Ports, in stub.cfg order: subjects, then observers.
+  hal::Subject<msg::TargetModel> target_{this, "Target"};
+  hal::Subject<msg::HeadCommand> head_{this, "Head"};
+  hal::Subject<msg::WaypointQueue> waypoints_{this, "Waypoints"};
+  hal::Subject<msg::PilotEvent> event_{this, "Event"};
+  hal::Observer<msg::LineSet> lines_{this, "Lines", &CognitionObject::onLines,
+                                     hal::Overflow::kNewestWins, 2};
+  hal::Observer<msg::Odometry> odometry_{this, "Odometry", &CognitionObject::onOdometry,
+                                         hal::Overflow::kNewestWins, 4};
+  hal::Observer<msg::WaypointStatus> status_{this, "Status", &CognitionObject::onStatus,
+                                             hal::Overflow::kReject, 8};
+  hal::Observer<msg::PilotRequest> request_{this, "Request", &CognitionObject::onRequest,
+                                            hal::Overflow::kReject, 4};
+
+  vision::TargetSpec spec_;
+  vision::RoleTable roles_{};
+  bool have_target_ = false;
+  const vision::LineProjector* projector_ = nullptr;
+  const vision::HeadAimer* aimer_ = nullptr;
+  PilotSeam* pilot_ = nullptr;
+  vision::TargetTracker tracker_;
+  vision::ViewPlanner planner_;
+  vision::ViewPlan plan_;
+  vision::TargetEstimate view_;
+  bool planning_ = true;
+  int look_frames_ = 6;
+  int frames_on_look_ = 0;
+  bool looking_ = false;
+  std::uint32_t head_seq_ = 0;
+
+  static constexpr int kOdoHistory = 16;   // ~0.5 s of odometry at 32 ms
+  msg::Odometry odo_[kOdoHistory] = {};
+  int odo_count_ = 0, odo_next_ = 0;
+  CognitionCounters counters_;
+};
+
+}  // namespace hakobu::cognition
