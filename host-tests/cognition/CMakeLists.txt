@@ -3,3 +3,10 @@ hakobu_portable_test(test_cognition
   SOURCES test_target_spec.cpp test_target_infer.cpp test_target_merge.cpp test_target_view.cpp
           test_cognition_object.cpp
   DEPS hakobu_cognition_object hakobu_vision hakobu_config)
+
+# The cognition section of `make bench` (tools/bench/cognition.sh runs it).
+if(NOT HAKOBU_TARGET)
+  add_executable(bench_cognition bench_cognition.cpp)
+  target_compile_options(bench_cognition PRIVATE ${HAKOBU_WARNINGS})
+  target_link_libraries(bench_cognition PRIVATE hakobu_vision)
+endif()
