@@ -1,0 +1,159 @@
+// The simulated head camera against the project's camera model and the real
+// colour table.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+#include "tools/sim/camera.h"
+#include "tools/sim/colour_table.h"
+#include "tools/sim/robot_geometry.h"
+
+using namespace hakobu;
+using namespace hakobu::sim;
+
+namespace {
+
+WorldSpec specFor(double supersample) {
+  WorldSpec s;
+  RenderSize r = renderSizeFor(supersample);
+  s.render_width = r.width;
+  s.render_height = r.height;
+  return s;
+}
+
+void stand(World& w, double tilt, double pan, double nod) {
+  double j[ers7::kNumJoints] = {tilt, pan, nod};
+  for (int i = 0; i < 12; ++i) j[3 + i] = kDefaultStanceRad[i];
+  w.placeRobot(PlanePose{0, 0, 0}, j);
+  w.step();
+}
+
+Eigen::Vector2d project(const World& w, const Eigen::Vector3d& p_world) {
+  Eigen::Vector3d c = w.cameraInWorld().inverse() * p_world;
+  return normalisedToPixel({c.x() / c.z(), c.y() / c.z()});
+}
+
+// The floor point seen at pixel (u, v).
+Eigen::Vector3d floorAt(const World& w, double u, double v) {
+  Eigen::Isometry3d cam = w.cameraInWorld();
+  Eigen::Vector2d n = pixelToNormalised({u, v});
+  Eigen::Vector3d ray = cam.linear() * Eigen::Vector3d(n.x(), n.y(), 1.0);
+  double t = -cam.translation().z() / ray.z();
+  return cam.translation() + t * ray;
+}
+
+}  // namespace
+
+// GIVEN red marker spheres at known world points all over the field of view
+// WHEN the simulator renders them without camera effects
+// THEN each blob's centroid is within 1 px of the camera model's projection.
+TEST(SimCamera, MarkersLandWhereTheCameraModelProjectsThem) {
+  WorldSpec spec = specFor(1.5);
+  spec.has_box = false;
+  spec.light.shadows = false;
+  struct Pose { double tilt, pan, nod; } poses[] = {{-0.35, 0.0, 0.0}, {-0.6, 0.5, 0.2}, {-0.2, -0.7, -0.1}};
+  // Marker positions relative to the camera ray grid, filled per pose.
+  for (const Pose& pose : poses) {
+    // Choose marker points by back-projecting a grid of pixels to 500-700 mm.
+    WorldSpec s = spec;
+    World probe(s);
+    stand(probe, pose.tilt, pose.pan, pose.nod);
+    Eigen::Isometry3d cam = probe.cameraInWorld();
+    std::vector<Eigen::Vector3d> points;
+    for (double u : {18.0, 104.0, 190.0})
+      for (double v : {16.0, 80.0, 144.0}) {
+        Eigen::Vector2d n = pixelToNormalised({u, v});
+        double depth = 500 + 25 * points.size();
+        Eigen::Vector3d ray = cam.linear() * Eigen::Vector3d(n.x(), n.y(), 1.0);
+        double z0 = cam.translation().z();
+        if (z0 + ray.z() * depth < 40) depth = (40 - z0) / ray.z();   // stay above the floor
+        points.push_back(cam * Eigen::Vector3d(n.x() * depth, n.y() * depth, depth));
+      }
+    for (const auto& p : points) s.markers.push_back({p.x(), p.y(), p.z(), 6.0, {1.0, 0.0, 0.0}});
+    World w(s);
+    stand(w, pose.tilt, pose.pan, pose.nod);
+    Camera camera(w, CameraEffects::none(), 1, 1.5);
+    const std::vector<std::uint8_t>& rgb = camera.renderRgb();
+    for (const auto& p : points) {
+      Eigen::Vector2d expect = project(w, p);
+      double sx = 0, sy = 0, sw = 0;
+      for (int y = 0; y < ers7::kImageHeight; ++y)
+        for (int x = 0; x < ers7::kImageWidth; ++x) {
+          if (std::abs(x + 0.5 - expect.x()) > 8 || std::abs(y + 0.5 - expect.y()) > 8) continue;
+          const std::uint8_t* px = &rgb[(static_cast<std::size_t>(y) * ers7::kImageWidth + x) * 3];
+          // Coverage, not brightness: the sun lights the spheres from above.
+          double redness = std::min(1.0, std::max(0.0, (px[0] - 0.5 * (px[1] + px[2])) / 40.0));
+          sx += redness * (x + 0.5);
+          sy += redness * (y + 0.5);
+          sw += redness;
+        }
+      ASSERT_GT(sw, 0) << "marker not rendered near " << expect.transpose();
+      if (getenv("HAKOBU_TEST_VERBOSE")) printf("marker at %6.1f %6.1f: error %+.2f %+.2f px\n", expect.x(), expect.y(), sx / sw - expect.x(), sy / sw - expect.y());
+      EXPECT_NEAR(sx / sw, expect.x(), 1.0) << "pose " << pose.tilt << " " << pose.pan << " " << pose.nod;
+      EXPECT_NEAR(sy / sw, expect.y(), 1.0) << "pose " << pose.tilt << " " << pose.pan << " " << pose.nod;
+    }
+  }
+}
+
+// The tape, carpet and box colours land in their classes of the real table.
+TEST(SimCamera, RenderedColoursSegmentWithTheRealColourTable) {
+  const std::string tm = std::string(HAKOBU_SHARED_DATA) + "/ers7/7general.tm";
+  const std::string col = std::string(HAKOBU_SHARED_DATA) + "/ers7/default.col";
+  if (!std::ifstream(tm) || !std::ifstream(col)) GTEST_SKIP() << "no real colour table at " << tm;
+  ColourTable table = ColourTable::load(tm, col);
+  WorldSpec spec = specFor(1.5);
+  spec.box.x_mm = 420;
+  spec.box.y_mm = 0;
+  spec.box.theta_rad = ers7::kPi;   // front line toward the robot
+  World w(spec);
+  stand(w, -0.6, 0.0, 0.3);
+  Camera camera(w, CameraEffects(), 7, 1.5);
+  static msg::CameraFrame f;
+  camera.capture(f, 0, 0);
+  const double top = spec.box.height_mm + 2.0, lx = 100 - 5 - 10;
+  struct Probe { const char* what; Eigen::Vector3d p; const char* cls; } probes[] = {
+      {"front line", {420 - lx, 0, top}, "pink"},
+      {"back line", {420 + lx, 0, top}, "blue"},
+      {"side line", {420, 75, top + 0.3}, "yellow"},
+      {"carpet left", floorAt(w, 14, 30), "green"},
+      {"carpet right", floorAt(w, 194, 30), "green"},
+      {"box top", {420 - 40, -60, spec.box.height_mm}, "unsaturated"},
+  };
+  for (const auto& pr : probes) {
+    Eigen::Vector2d px = project(w, pr.p);
+    int u = static_cast<int>(px.x()), v = static_cast<int>(px.y());
+    ASSERT_TRUE(u >= 1 && v >= 1 && u < 207 && v < 159) << pr.what << " out of view at " << px.transpose();
+    int hits = 0;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        int x = u + dx, y = v + dy;
+        int c = table.classify(f.band(ers7::kBandY, y)[x], f.band(ers7::kBandCb, y)[x], f.band(ers7::kBandCr, y)[x]);
+        hits += c == table.classIndex(pr.cls);
+      }
+    EXPECT_GE(hits, 8) << pr.what << " should be " << pr.cls << ": Y " << int(f.band(ers7::kBandY, v)[u]) << " Cb " << int(f.band(ers7::kBandCb, v)[u]) << " Cr " << int(f.band(ers7::kBandCr, v)[u]);
+  }
+}
+
+TEST(SimCamera, SameSeedSameFrameOtherSeedOtherNoise) {
+  WorldSpec spec = specFor(1.0);
+  World w(spec);
+  stand(w, -0.4, 0, 0);
+  Camera a(w, CameraEffects(), 3, 1.0), b(w, CameraEffects(), 3, 1.0), c(w, CameraEffects(), 4, 1.0);
+  static msg::CameraFrame fa, fb, fc;
+  a.capture(fa, 1, 0);
+  b.capture(fb, 1, 0);
+  c.capture(fc, 1, 0);
+  EXPECT_EQ(0, std::memcmp(fa.data, fb.data, sizeof fa.data));
+  EXPECT_NE(0, std::memcmp(fa.data, fc.data, sizeof fa.data));
+}
+
+TEST(SimCamera, YcrcbConversionInvertsSonysFormula) {
+  double y, cr, cb, r, g, b;
+  rgbToYcrcb(200, 80, 40, y, cr, cb);
+  ycrcbToRgb(y, cr, cb, r, g, b);
+  EXPECT_NEAR(r, 200, 0.01);
+  EXPECT_NEAR(g, 80, 0.01);
+  EXPECT_NEAR(b, 40, 0.01);
+}

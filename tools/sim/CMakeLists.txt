@@ -1,0 +1,20 @@
+# hakobu_sim: the MuJoCo world, the offscreen head camera, kinematic
+# locomotion, the simulated OVirtualRobotComm and scenarios.  Host only.
+# (Debian's mujoco CMake package names a missing qhull include directory, so
+# the library is found directly.)
+find_library(HAKOBU_MUJOCO_LIB mujoco)
+find_library(HAKOBU_OSMESA_LIB OSMesa)
+find_path(HAKOBU_MUJOCO_INCLUDE mujoco/mujoco.h)
+if(HAKOBU_MUJOCO_LIB AND HAKOBU_OSMESA_LIB AND HAKOBU_MUJOCO_INCLUDE)
+  set(sim_deps hakobu_msg hakobu_hal Eigen3::Eigen ${HAKOBU_MUJOCO_LIB} ${HAKOBU_OSMESA_LIB})
+  foreach(lib hakobu_host hakobu_log hakobu_config)
+    if(TARGET ${lib})
+      list(APPEND sim_deps ${lib})
+    endif()
+  endforeach()
+  hakobu_host_library(hakobu_sim GLOB ${CMAKE_CURRENT_SOURCE_DIR} DEPS ${sim_deps})
+  target_include_directories(hakobu_sim PUBLIC ${HAKOBU_MUJOCO_INCLUDE})
+  target_compile_definitions(hakobu_sim PUBLIC HAKOBU_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+else()
+  message(WARNING "MuJoCo or OSMesa missing (make deps): no simulator")
+endif()

@@ -1,0 +1,24 @@
+// The MuJoCo model of the world, generated from hal/ers7/robot.h and a
+// WorldSpec.  MuJoCo works in metres; everything else in hakobu in mm.
+//
+// Bodies and joints the simulator looks up by name:
+//   torso (mocap in kinematic mode, free joint "torso_free" in legged mode),
+//   joints named as ers7::kJoints[j].name, camera "head_cam" (MuJoCo
+//   convention: looks along its -z, x image right, y image up),
+//   box with free joint "box_free", lights "sun".
+// Collision groups: floor contype 1 / conaffinity 1; box 1 / 3; robot
+// 2 / 0 in kinematic mode (touches the box only), 2 / 1 in legged mode.
+#pragma once
+
+#include <string>
+
+#include "tools/sim/world_spec.h"
+
+namespace hakobu::sim {
+
+// Physics step (s): 4 steps per 8 ms motion frame.
+constexpr double kPhysicsStepS = 0.002;
+
+std::string makeMjcf(const WorldSpec& spec);
+
+}  // namespace hakobu::sim
