@@ -310,6 +310,27 @@ bool parseTargetSpec(const char* text, std::size_t len, const char* file, Target
   return true;
 }
 
+bool loadTargetSpec(const char* path, TargetSpec* out, SpecError* err) {
+  std::FILE* f = std::fopen(path, "rb");
+  if (!f) {
+    fail(err, "%s: cannot open the target spec", path);
+    return false;
+  }
+  char buf[4097];
+  const std::size_t n = std::fread(buf, 1, sizeof buf, f);
+  const bool read_error = std::ferror(f) != 0;
+  std::fclose(f);
+  if (read_error) {
+    fail(err, "%s: read error", path);
+    return false;
+  }
+  if (n == sizeof buf) {
+    fail(err, "%s: larger than 4096 bytes: not a target spec", path);
+    return false;
+  }
+  return parseTargetSpec(buf, n, path, out, err);
+}
+
 bool bindRoles(const TargetSpec& spec, const char* const* names, std::size_t num_names,
                const char* col_file, RoleTable* out, SpecError* err) {
   const char* f = col_file ? col_file : "<colours>";

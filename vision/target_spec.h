@@ -53,6 +53,9 @@ struct SpecError {
 bool parseTargetSpec(const char* text, std::size_t len, const char* file, TargetSpec* out,
                      SpecError* err);
 
+// Reads and parses the spec file at `path` (at most 4 KB).
+bool loadTargetSpec(const char* path, TargetSpec* out, SpecError* err);
+
 // Checks the values of a spec built from console/API parameters.
 bool checkTargetSpec(const TargetSpec& spec, const char* file, SpecError* err);
 

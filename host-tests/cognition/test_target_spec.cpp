@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -129,4 +130,24 @@ TEST(TargetSpec, RolesComeFromNamesNotIndexOrder) {
   EXPECT_FALSE(bindRoles(s, missing, 3, "x.col", &t, &err));
   EXPECT_NE(std::strstr(err.text, "\"side\": colour \"yellow\" is not a class in x.col"), nullptr)
       << err.text;
+}
+
+TEST(TargetSpec, LoadsAFileAndNamesItInErrors) {
+  const std::string path = ::testing::TempDir() + "hakobu_spec_test.json";
+  FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fputs(kGood, f);
+  std::fclose(f);
+  TargetSpec s;
+  SpecError err;
+  ASSERT_TRUE(loadTargetSpec(path.c_str(), &s, &err)) << err.text;
+  EXPECT_STREQ(s.side, "yellow");
+  f = std::fopen(path.c_str(), "wb");
+  std::fputs("{\"height_mm\":90,", f);
+  std::fclose(f);
+  EXPECT_FALSE(loadTargetSpec(path.c_str(), &s, &err));
+  EXPECT_NE(std::strstr(err.text, path.c_str()), nullptr) << err.text;
+  std::remove(path.c_str());
+  EXPECT_FALSE(loadTargetSpec("/nonexistent/box.json", &s, &err));
+  EXPECT_NE(std::strstr(err.text, "/nonexistent/box.json: cannot open"), nullptr) << err.text;
 }
