@@ -3,6 +3,8 @@
 // rejection, contradictions), each run for boxes in many poses.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <random>
 #include <string>
 
 #include "host-tests/cognition/synthetic_box.h"
@@ -242,3 +244,45 @@ TEST(Inference, FlipSwapsLeftAndRight) {
 }
 
 }  // namespace
+
+// Property: over random boxes and random partial views (with noise), a
+// resolved orientation is never the wrong one.
+TEST(InferenceProperty, NeverConfidentlyWrong) {
+  const TargetSpec spec = test::defaultSpec();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> U(0, 1);
+  int resolved = 0, wrong = 0, present = 0, both_unresolved = 0;
+  const int kTrials = 20000;
+  for (int t = 0; t < kTrials; ++t) {
+    Box box;
+    box.length = 150 + 200 * U(rng);
+    box.width = 80 + 120 * U(rng);
+    box.side_from_right = (0.1f + 0.25f * U(rng)) * box.length;
+    box.cx = 300 + 700 * U(rng);
+    box.cy = -300 + 600 * U(rng);
+    box.heading = 6.2831853f * U(rng) - 3.14159265f;
+    const float hl = box.length / 2, hw = box.width / 2;
+    Window w = rect(-hw - 20 + (hw + 40) * U(rng), 0, -hl - 20 + (hl + 40) * U(rng), 0);
+    w.x1 = w.x0 + 20 + box.width * U(rng);
+    w.y1 = w.y0 + 20 + box.length * U(rng);
+    Sight s = Sight::all(w);
+    for (int r = 0; r < 3; ++r) {
+      if (U(rng) < 0.15f) s.hide(static_cast<LineRole>(r));
+    }
+    const PlaneView v = test::render(spec, box, s, 2.0f * U(rng), &rng);
+    TargetEstimate e;
+    if (!inferTarget(v, spec, &e)) continue;
+    ++present;
+    if (e.orientation != OrientationState::kResolved) {
+      if (e.line_seen[0] && e.line_seen[1]) ++both_unresolved;
+      continue;
+    }
+    ++resolved;
+    if (test::angleDiff(e.heading_rad, box.heading) > 0.5f) ++wrong;
+  }
+  std::printf("random partial views: %d present, %d resolved, %d wrong, %d unresolved with both lines\n",
+              present, resolved, wrong, both_unresolved);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(resolved, present / 3);
+  EXPECT_LT(both_unresolved, present / 50);
+}
