@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <random>
 #include <string>
 
 #include "host-tests/cognition/synthetic_box.h"
 #include "vision/target_infer.h"
+#include "vision/target_json.h"
 
 using namespace hakobu;
 using namespace hakobu::vision;
@@ -285,4 +287,25 @@ TEST(InferenceProperty, NeverConfidentlyWrong) {
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(resolved, present / 3);
   EXPECT_LT(both_unresolved, present / 50);
+}
+
+TEST(TargetJson, WritesTheReplayLayout) {
+  const TargetSpec spec = test::defaultSpec();
+  Box box;
+  TargetEstimate e;
+  ASSERT_TRUE(inferTarget(test::render(spec, box, Sight::all(everything())), spec, &e));
+  char buf[2048];
+  const std::size_t n = targetToJson(e, spec.height_mm, 1, buf, sizeof buf);
+  ASSERT_LT(n, sizeof buf);
+  const std::string s(buf);
+  EXPECT_EQ(s.rfind("{\"x_mm\":500.00,\"y_mm\":0.00,", 0), 0u) << s;
+  EXPECT_NE(s.find("\"length_mm\":250.00,\"width_mm\":120.00,\"height_mm\":90.00,\"resolved\":true"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"front_left\":{\"x_mm\":455.00,\"y_mm\":-115.00,\"valid\":true"), std::string::npos) << s;
+  EXPECT_EQ(s.back(), '}');
+  char small[16];
+  EXPECT_GT(targetToJson(e, 90, 1, small, sizeof small), sizeof small);
+  EXPECT_EQ(std::strlen(small), sizeof small - 1);
+  TargetEstimate none;
+  targetToJson(none, 90, 0, buf, sizeof buf);
+  EXPECT_STREQ(buf, "null");
 }
