@@ -1,0 +1,14 @@
+# Vision: colour tables, segmentation, line extraction.
+#   vision_test       portable (host, ASan, qemu-mipsel): synthetic frames,
+#                     loader errors, allocation count, bit-exact digests
+#   vision_real_test  host only: the real ERS-7 frames (PNG via hakobu_imageio)
+set(vision_test_sources color_table_test.cpp segment_test.cpp render.cpp alloc_count.cpp)
+foreach(f lines_test.cpp digest_test.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+    list(APPEND vision_test_sources ${f})
+  endif()
+endforeach()
+hakobu_portable_test(vision_test SOURCES ${vision_test_sources} DEPS hakobu_vision)
+if(TARGET hakobu_imageio)
+  hakobu_host_test(vision_real_test SOURCES real_frames_test.cpp DEPS hakobu_vision hakobu_imageio)
+endif()
