@@ -150,7 +150,17 @@ void CognitionObject::processView(const vision::PlaneView& v, std::uint32_t fram
   if (view_.present) {
     ++counters_.views;
     if (odo_count_ == 0) ++counters_.no_odometry;
+    const std::uint32_t rebuilds = tracker_.rebuilds();
     tracker_.merge(view_, poseAt(t_us));
+    if (tracker_.rebuilds() != rebuilds) planner_.reset();   // a fresh model: every point may be seen again
+  }
+  // After the robot has moved, points that were out of sight may not be.
+  if (odo_count_) {
+    const msg::Odometry& o = odo_[(odo_next_ - 1 + kOdoHistory) % kOdoHistory];
+    if (std::fabs(o.distance_mm - planned_at_distance_mm_) > kReplanDistanceMm) {
+      planner_.reset();
+      planned_at_distance_mm_ = o.distance_mm;
+    }
   }
   if (planning_ && aimer_ && !(pilot_ && pilot_->busy())) planHead();
   msg::TargetModel t = toMessage(tracker_.model(), spec_);

@@ -123,6 +123,8 @@ class CognitionObject : public hal::Object {
   int frames_on_look_ = 0;
   bool looking_ = false;
   std::uint32_t head_seq_ = 0;
+  static constexpr float kReplanDistanceMm = 50;   // walked before hidden points are tried again
+  float planned_at_distance_mm_ = 0;
 
   static constexpr int kOdoHistory = 16;   // ~0.5 s of odometry at 32 ms
   msg::Odometry odo_[kOdoHistory] = {};
