@@ -7,20 +7,6 @@
 
 namespace hakobu::log {
 
-bool FileSink::write(const void* data, std::size_t size) {
-  return f_ && std::fwrite(data, 1, size, f_) == size;
-}
-
-bool BufferSink::write(const void* data, std::size_t size) {
-  if (overflowed_ || size > cap_ - size_) {
-    overflowed_ = true;
-    return false;
-  }
-  std::memcpy(buf_ + size_, data, size);
-  size_ += size;
-  return true;
-}
-
 bool LogWriter::put(const void* data, std::size_t size) {
   if (!ok_) return false;
   ok_ = sink_.write(data, size);

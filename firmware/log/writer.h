@@ -34,6 +34,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 #include "firmware/log/records.h"
 
@@ -46,11 +47,16 @@ class Sink {
   virtual bool write(const void* data, std::size_t size) = 0;
 };
 
+// The sinks are defined in this header so that code built with RTTI (the
+// tests under UBSan) can use these robot-side, RTTI-free classes.
+
 // Appends to an open stdio file (not owned, not closed).
 class FileSink : public Sink {
  public:
   explicit FileSink(std::FILE* f) : f_(f) {}
-  bool write(const void* data, std::size_t size) override;
+  bool write(const void* data, std::size_t size) override {
+    return f_ && std::fwrite(data, 1, size, f_) == size;
+  }
 
  private:
   std::FILE* f_;
@@ -60,7 +66,15 @@ class FileSink : public Sink {
 class BufferSink : public Sink {
  public:
   BufferSink(std::uint8_t* buffer, std::size_t capacity) : buf_(buffer), cap_(capacity) {}
-  bool write(const void* data, std::size_t size) override;
+  bool write(const void* data, std::size_t size) override {
+    if (overflowed_ || size > cap_ - size_) {
+      overflowed_ = true;
+      return false;
+    }
+    if (size) std::memcpy(buf_ + size_, data, size);
+    size_ += size;
+    return true;
+  }
   std::size_t size() const { return size_; }
   bool overflowed() const { return overflowed_; }
 
