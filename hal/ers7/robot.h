@@ -139,6 +139,12 @@ constexpr double kKneeToBallRear = 67.65;
 constexpr double kBodyLength = 130.0;   // between the legs, x
 constexpr double kBodyWidth = 134.4;    // between the legs, y
 constexpr double kMassKg = 1.6;
+// Plan-view footprint, standing with the head up (Sony: 180 mm wide, 319 mm
+// long with the head): approach clearance and the pushing face (the chest).
+constexpr double kFootprintFront = 120.0;      // chest and front paws ahead of the body origin
+constexpr double kFootprintRear = 125.0;       // rear behind the body origin
+constexpr double kFootprintHalfWidth = 90.0;
+constexpr double kChestHalfWidth = 55.0;       // flat part of the chest that pushes
 
 // ---- Camera -----------------------------------------------------------------
 // Layer H of OFbkImageVectorData (odataFBK_YCrCb_HPF).  A row is six bands

@@ -1,0 +1,697 @@
+#include "control/pilot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace hakobu::control {
+
+using pilot::Box;
+using pilot::GotoParams;
+using pilot::GotoStep;
+using pilot::LineOfAction;
+using pilot::Pose;
+using pilot::PushPrimitive;
+using pilot::PushResponse;
+using pilot::Vec2;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double clampd(double v, double lo, double hi) { return std::max(lo, std::min(hi, v)); }
+
+bool finite(float v) { return std::isfinite(v); }
+
+msg::Waypoint egocentric(const Pose& from, const Pose& to) {
+  const Pose rel = from.inverse() * to;
+  msg::Waypoint w{};
+  w.kind = msg::Waypoint::kEgocentric;
+  w.x_mm = static_cast<float>(rel.x);
+  w.y_mm = static_cast<float>(rel.y);
+  w.theta_rad = static_cast<float>(rel.theta);
+  return w;
+}
+
+msg::Waypoint turn(double theta) {
+  msg::Waypoint w{};
+  w.kind = msg::Waypoint::kTurn;
+  w.theta_rad = static_cast<float>(theta);
+  return w;
+}
+
+msg::Waypoint sidestep(double y) {
+  msg::Waypoint w{};
+  w.kind = msg::Waypoint::kSidestep;
+  w.y_mm = static_cast<float>(y);
+  return w;
+}
+
+msg::Waypoint forward(double x) {
+  msg::Waypoint w{};
+  w.kind = msg::Waypoint::kEgocentric;
+  w.x_mm = static_cast<float>(x);
+  return w;
+}
+
+// Distance from the centre of the box to its outline along object-centric direction a.
+double support(const Box& b, double a) {
+  return std::fabs(0.5 * b.length_mm * std::cos(a)) + std::fabs(0.5 * b.width_mm * std::sin(a));
+}
+
+// Offset classes of PushToPose: fractions of the usable half face.
+constexpr double kOffsetFraction[5] = {-1.0, -0.55, 0.0, 0.55, 1.0};
+
+}  // namespace
+
+const char* pilotReasonName(std::uint8_t reason) {
+  switch (reason) {
+    case msg::PilotEvent::kNone: return "NONE";
+    case msg::PilotEvent::kTargetLost: return "TARGET_LOST";
+    case msg::PilotEvent::kRetriesExhausted: return "RETRIES_EXHAUSTED";
+    case msg::PilotEvent::kTimeout: return "TIMEOUT";
+    case msg::PilotEvent::kBoxStuck: return "BOX_STUCK";
+    case msg::PilotEvent::kUnreachable: return "UNREACHABLE";
+    case msg::PilotEvent::kStopped: return "STOPPED";
+    case msg::PilotEvent::kBadRequest: return "BAD_REQUEST";
+    case msg::PilotEvent::kModelIncomplete: return "MODEL_INCOMPLETE";
+    default: return "UNKNOWN";
+  }
+}
+
+msg::PilotRequest makePilotRequest(msg::PilotRequest::Kind kind, std::uint32_t request_id) {
+  msg::PilotRequest r{};
+  r.request_id = request_id;
+  r.kind = kind;
+  r.reacquire = msg::PilotRequest::kHeadScanThenTurn;
+  r.points_needed = 0;
+  r.max_retries = kDefaultMaxRetries;
+  r.goal_x_mm = std::numeric_limits<float>::quiet_NaN();   // the back of the box
+  r.goal_y_mm = 0.0f;
+  r.goal_theta_rad = std::numeric_limits<float>::quiet_NaN();   // face the box
+  r.safe_distance_mm = kDefaultSafeDistanceMm;
+  r.subtend_angle_rad = kDefaultSubtendAngleRad;
+  r.approach_angle_rad = kDefaultApproachAngleRad;
+  r.push_angle_rad = 0.0f;
+  r.max_walk_mm = kDefaultMaxWalkMm;
+  return r;
+}
+
+float backGoalX(float box_length_mm, float standoff_mm) {
+  return -(0.5f * box_length_mm + static_cast<float>(pilot::defaultFootprint().front_mm) + standoff_mm);
+}
+
+Pilot::Pilot(const PilotTuning& tuning) : tune_(tuning), fp_(pilot::defaultFootprint()) {
+  for (auto& e : events_) e = msg::PilotEvent{};
+}
+
+// ---- inputs -----------------------------------------------------------------
+
+bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
+  if (r.kind == msg::PilotRequest::kStop) {
+    stop(now_us);
+    msg::PilotEvent e{};
+    e.timestamp_us = now_us;
+    e.request_id = r.request_id;
+    e.result = msg::PilotEvent::kSuccess;
+    msg::setText(e.text, "stopped");
+    pushEvent(e);
+    return true;
+  }
+  if (active_) {
+    finish(msg::PilotEvent::kAborted, msg::PilotEvent::kStopped, "superseded by a new request", 0.0,
+           0.0, now_us);
+  }
+  req_ = r;
+  if (req_.safe_distance_mm == 0.0f) req_.safe_distance_mm = kDefaultSafeDistanceMm;
+  if (req_.subtend_angle_rad == 0.0f) req_.subtend_angle_rad = kDefaultSubtendAngleRad;
+  if (req_.approach_angle_rad == 0.0f) req_.approach_angle_rad = kDefaultApproachAngleRad;
+  if (req_.max_walk_mm == 0.0f) req_.max_walk_mm = kDefaultMaxWalkMm;
+  active_ = true;
+  start_us_ = now_us;
+  cycles_ = reacquire_attempts_ = strokes_ = stuck_ = approaches_ = 0;
+  have_start_ = false;
+  have_anchor_ = false;
+  pushing_ = false;
+  stroke_ = Stroke{};
+  push_adapt_ = pilot::PushAdaptation{};
+  for (auto& row : adapt_)
+    for (auto& a : row) a = pilot::PushAdaptation{};
+  pose_prim_face_ = pose_prim_off_ = -1;
+
+  const char* bad = nullptr;
+  if (r.kind > msg::PilotRequest::kLook) bad = "unknown request kind";
+  else if (!(req_.safe_distance_mm > 0.0f) || !finite(req_.safe_distance_mm)) bad = "safe_distance_mm must be > 0";
+  else if (!(req_.subtend_angle_rad > 0.0f && req_.subtend_angle_rad < 1.6f)) bad = "subtend_angle_rad must be in (0, 1.6)";
+  else if (!(req_.approach_angle_rad > 0.0f && req_.approach_angle_rad < 1.6f)) bad = "approach_angle_rad must be in (0, 1.6)";
+  else if (!(req_.max_walk_mm >= 20.0f) || !finite(req_.max_walk_mm)) bad = "max_walk_mm must be >= 20";
+  else if (!(req_.time_limit_s >= 0.0f) || !finite(req_.time_limit_s)) bad = "time_limit_s must be >= 0";
+  else if (!finite(req_.goal_y_mm) || std::isinf(req_.goal_x_mm)) bad = "goal_x_mm/goal_y_mm not finite";
+  else if (r.kind == msg::PilotRequest::kPushTarget &&
+           (!finite(req_.push_angle_rad) || !finite(req_.push_distance_mm) || !finite(req_.push_rotation_rad) ||
+            req_.push_distance_mm < 0.0f || (req_.push_distance_mm == 0.0f && req_.push_rotation_rad == 0.0f)))
+    bad = "push needs push_distance_mm > 0 and/or push_rotation_rad";
+  else if (r.kind == msg::PilotRequest::kPushToPose &&
+           (!finite(req_.world_x_mm) || !finite(req_.world_y_mm) || !finite(req_.world_theta_rad)))
+    bad = "world goal pose not finite";
+  if (bad) {
+    finish(msg::PilotEvent::kFailure, msg::PilotEvent::kBadRequest, bad, 0.0, 0.0, now_us);
+    return false;
+  }
+  phase_ = Phase::kModel;
+  enterModel(now_us, now_us > 500000 ? now_us - 500000 : 0);
+  return true;
+}
+
+void Pilot::stop(std::uint64_t now_us) {
+  if (!active_) return;
+  finish(msg::PilotEvent::kAborted, msg::PilotEvent::kStopped, "stop requested", 0.0, 0.0, now_us);
+}
+
+void Pilot::onOdometry(const msg::Odometry& o) {
+  odom_ = o;
+  have_odom_ = true;
+}
+
+void Pilot::onTarget(const msg::TargetModel& m) {
+  model_ = m;
+  have_model_ = true;
+}
+
+void Pilot::onWaypointStatus(const msg::WaypointStatus& s) {
+  status_ = s;
+  have_status_ = true;
+}
+
+// ---- outputs ----------------------------------------------------------------
+
+bool Pilot::popWaypoints(msg::WaypointQueue* out) {
+  if (!out_queue_ready_) return false;
+  *out = out_queue_;
+  out_queue_ready_ = false;
+  return true;
+}
+
+bool Pilot::popHead(msg::HeadCommand* out) {
+  if (!out_head_ready_) return false;
+  *out = out_head_;
+  out_head_ready_ = false;
+  return true;
+}
+
+bool Pilot::popEvent(msg::PilotEvent* out) {
+  if (event_count_ == 0) return false;
+  *out = events_[event_head_];
+  event_head_ = (event_head_ + 1) % kEventSlots;
+  --event_count_;
+  return true;
+}
+
+void Pilot::pushEvent(const msg::PilotEvent& e) {
+  if (event_count_ == kEventSlots) {   // the oldest is dropped: the host failed to poll
+    event_head_ = (event_head_ + 1) % kEventSlots;
+    --event_count_;
+  }
+  events_[(event_head_ + event_count_) % kEventSlots] = e;
+  ++event_count_;
+}
+
+// ---- helpers ----------------------------------------------------------------
+
+Pose Pilot::robotPose() const { return Pose(odom_.x_mm, odom_.y_mm, odom_.theta_rad); }
+
+bool Pilot::modelFresh() const {
+  return have_model_ && model_.present && model_.resolved && model_.timestamp_us >= views_after_us_;
+}
+
+bool Pilot::modelComplete() const {
+  for (int i = 0; i < msg::TargetModel::kNumPoints; ++i) {
+    if ((req_.points_needed >> i) & 1u) {
+      if (!model_.points[i].valid) return false;
+    }
+  }
+  return true;
+}
+
+GotoParams Pilot::gotoParams(const Vec2& goal_object, double goal_theta_object, double arrive_mm,
+                             double arrive_rad) const {
+  GotoParams gp;
+  gp.goal_object = goal_object;
+  gp.goal_theta_object = goal_theta_object;
+  gp.safe_distance_mm = req_.safe_distance_mm;
+  gp.subtend_angle_rad = req_.subtend_angle_rad;
+  gp.approach_angle_rad = req_.approach_angle_rad;
+  gp.max_walk_mm = req_.max_walk_mm;
+  gp.arrive_mm = arrive_mm;
+  gp.arrive_rad = arrive_rad;
+  return gp;
+}
+
+void Pilot::sendWalk(const msg::Waypoint* w, std::uint32_t n, std::uint64_t now) {
+  out_queue_ = msg::WaypointQueue{};
+  out_queue_.queue_id = next_queue_id_++;
+  out_queue_.mode = msg::WaypointQueue::kReplace;
+  double expect_s = 0.0;
+  for (std::uint32_t i = 0; i < n && i < msg::WaypointQueue::kMaxWaypoints; ++i) {
+    out_queue_.waypoints[i] = w[i];
+    expect_s += std::hypot(w[i].x_mm, w[i].y_mm) / tune_.speed_mm_s +
+                std::fabs(w[i].theta_rad) / tune_.turn_rad_s;
+  }
+  out_queue_.num_waypoints = std::min<std::uint32_t>(n, msg::WaypointQueue::kMaxWaypoints);
+  out_queue_ready_ = true;
+  walking_queue_id_ = out_queue_.queue_id;
+  walk_deadline_us_ = now + static_cast<std::uint64_t>((3.0 * expect_s + 4.0) * 1e6);
+  state_ = State::kWalk;
+  state_since_us_ = now;
+}
+
+void Pilot::lookAtBox() {
+  if (!have_box_ || !have_odom_) return;
+  const Vec2 p = robotPose().inverseTransform(Vec2(box_.pose.x, box_.pose.y));
+  out_head_ = msg::HeadCommand{};
+  out_head_.mode = msg::HeadCommand::kLookAtPoint;
+  out_head_.sequence = ++head_seq_;
+  out_head_.point_mm[0] = static_cast<float>(p.x());
+  out_head_.point_mm[1] = static_cast<float>(p.y());
+  out_head_.point_mm[2] = model_.height_mm - odom_.body_height_mm;
+  out_head_ready_ = true;
+}
+
+void Pilot::headScan() {
+  out_head_ = msg::HeadCommand{};
+  out_head_.mode = msg::HeadCommand::kScan;
+  out_head_.sequence = ++head_seq_;
+  out_head_ready_ = true;
+}
+
+void Pilot::enterModel(std::uint64_t now, std::uint64_t views_after_us) {
+  avg_n_ = 0;
+  avg_x_ = avg_y_ = avg_c_ = avg_s_ = 0.0;
+  state_ = State::kModel;
+  state_since_us_ = now;
+  views_after_us_ = views_after_us;
+  lookAtBox();
+}
+
+void Pilot::finish(std::uint8_t result, std::uint8_t reason, const char* text, double err_mm,
+                   double err_rad, std::uint64_t now) {
+  if (state_ == State::kWalk || result != msg::PilotEvent::kSuccess) {
+    out_queue_ = msg::WaypointQueue{};
+    out_queue_.queue_id = next_queue_id_++;
+    out_queue_.mode = msg::WaypointQueue::kAbort;
+    out_queue_ready_ = true;
+  }
+  msg::PilotEvent e{};
+  e.timestamp_us = now;
+  e.request_id = req_.request_id;
+  e.result = result;
+  e.reason = reason;
+  e.cycles = static_cast<std::uint16_t>(std::min(cycles_, 65535));
+  e.error_mm = static_cast<float>(err_mm);
+  e.error_rad = static_cast<float>(err_rad);
+  msg::setText(e.text, text);
+  pushEvent(e);
+  active_ = false;
+  state_ = State::kIdle;
+  phase_ = Phase::kNone;
+}
+
+// ---- the state machine ------------------------------------------------------
+
+void Pilot::tick(std::uint64_t now) {
+  if (!active_) return;
+  if (req_.time_limit_s > 0.0f &&
+      now - start_us_ > static_cast<std::uint64_t>(static_cast<double>(req_.time_limit_s) * 1e6)) {
+    finish(msg::PilotEvent::kFailure, msg::PilotEvent::kTimeout, "time limit reached", 0.0, 0.0, now);
+    return;
+  }
+  switch (state_) {
+    case State::kIdle:
+      return;
+    case State::kWalk: {
+      const bool ours = have_status_ && status_.queue_id == walking_queue_id_;
+      const bool ended = ours && (status_.state == msg::WaypointStatus::kDone ||
+                                  status_.state == msg::WaypointStatus::kAborted ||
+                                  status_.state == msg::WaypointStatus::kStopped);
+      if (ended || now > walk_deadline_us_) {
+        if (!ended) {   // locomotion never finished: abort the queue, re-model anyway
+          out_queue_ = msg::WaypointQueue{};
+          out_queue_.queue_id = next_queue_id_++;
+          out_queue_.mode = msg::WaypointQueue::kAbort;
+          out_queue_ready_ = true;
+        }
+        enterModel(now, now + tune_.settle_us);
+      }
+      return;
+    }
+    case State::kModel:
+      if (modelFresh() && modelComplete()) {
+        if (model_.timestamp_us != avg_last_us_) {   // a new view: average it in
+          avg_last_us_ = model_.timestamp_us;
+          ++avg_n_;
+          avg_x_ += model_.x_mm;
+          avg_y_ += model_.y_mm;
+          avg_c_ += std::cos(model_.orientation_rad);
+          avg_s_ += std::sin(model_.orientation_rad);
+        }
+        if (avg_n_ >= tune_.views_to_average || now - state_since_us_ > tune_.model_timeout_us / 2) {
+          reacquire_attempts_ = 0;
+          decide(now);
+        }
+        return;
+      }
+      if (now - state_since_us_ > tune_.model_timeout_us) {
+        if (req_.reacquire == msg::PilotRequest::kNone || reacquire_attempts_ >= req_.max_retries) {
+          const bool incomplete = modelFresh() && !modelComplete();
+          finish(msg::PilotEvent::kFailure,
+                 incomplete ? msg::PilotEvent::kModelIncomplete : msg::PilotEvent::kTargetLost,
+                 incomplete ? "feature points still missing" : "target lost, not re-acquired", 0.0, 0.0,
+                 now);
+          return;
+        }
+        ++reacquire_attempts_;
+        state_ = State::kReacquire;
+        state_since_us_ = now;
+        views_after_us_ = now;
+        reacquire_step_ = 0;
+        headScan();
+      }
+      return;
+    case State::kReacquire:
+      if (modelFresh() && modelComplete()) {
+        reacquire_attempts_ = 0;
+        decide(now);
+        return;
+      }
+      if (now - state_since_us_ > tune_.scan_us) {
+        if (req_.reacquire == msg::PilotRequest::kHeadScanThenTurn && have_odom_) {
+          // Turn the body toward where the box was (or a quarter turn if
+          // it was straight ahead), then model again.
+          double a = 0.8;
+          if (have_box_) {
+            const Vec2 p = robotPose().inverseTransform(Vec2(box_.pose.x, box_.pose.y));
+            const double bearing = std::atan2(p.y(), p.x());
+            a = std::fabs(bearing) > 0.3 ? clampd(bearing, -1.2, 1.2) : (reacquire_attempts_ % 2 ? 0.8 : -0.8);
+          }
+          const msg::Waypoint w = turn(a);
+          sendWalk(&w, 1, now);
+        } else {
+          enterModel(now, now);
+          state_since_us_ = now;
+        }
+      }
+      return;
+  }
+}
+
+void Pilot::decide(std::uint64_t now) {
+  ++cycles_;
+  if (cycles_ > tune_.max_cycles) {
+    finish(msg::PilotEvent::kFailure, msg::PilotEvent::kRetriesExhausted, "re-plan cycles exhausted", 0.0,
+           0.0, now);
+    return;
+  }
+  if (avg_n_ > 0) {
+    const double n = static_cast<double>(avg_n_);
+    box_.pose = Pose(avg_x_ / n, avg_y_ / n, std::atan2(avg_s_, avg_c_));
+  } else {
+    box_.pose = Pose(model_.x_mm, model_.y_mm, model_.orientation_rad);
+  }
+  avg_n_ = 0;
+  avg_x_ = avg_y_ = avg_c_ = avg_s_ = 0.0;
+  box_.length_mm = model_.length_mm;
+  box_.width_mm = model_.width_mm;
+  have_box_ = true;
+  // The box as a landmark: while we have not pushed it, it stands still, so
+  // its apparent motion in the odometry frame is odometry drift.  Keep a
+  // smoothed correction world_from_odom (world = the odometry frame when the
+  // request began) so that push progress and PushToPose goals are measured
+  // against the world, not the drifting odometry.
+  if (!have_anchor_) {
+    world_from_odom_ = Pose();
+    box_world_ = box_.pose;
+    have_anchor_ = true;
+  } else if (stroke_.valid) {
+    box_world_ = world_from_odom_ * box_.pose;   // moved by our push
+  } else {
+    world_from_odom_ = box_world_ * box_.pose.inverse();
+  }
+  if (!have_odom_) {   // no pose yet: wait for one
+    enterModel(now, now);
+    return;
+  }
+  switch (req_.kind) {
+    case msg::PilotRequest::kGotoTarget: decideGoto(now); break;
+    case msg::PilotRequest::kPushTarget: decidePush(now); break;
+    case msg::PilotRequest::kPushToPose: decidePushToPose(now); break;
+    default: decideLook(now); break;
+  }
+}
+
+void Pilot::decideLook(std::uint64_t now) {
+  finish(msg::PilotEvent::kSuccess, msg::PilotEvent::kNone, "model complete", 0.0, 0.0, now);
+}
+
+bool Pilot::approachStep(const GotoParams& gp, std::uint64_t now) {
+  const GotoStep step = pilot::planGotoStep(box_, robotPose(), gp, fp_);
+  if (step.phase == GotoStep::kArrived) return true;
+  phase_ = Phase::kApproach;
+  const msg::Waypoint w = egocentric(robotPose(), step.target);
+  sendWalk(&w, 1, now);
+  return false;
+}
+
+void Pilot::decideGoto(std::uint64_t now) {
+  Vec2 goal(req_.goal_x_mm, req_.goal_y_mm);
+  if (std::isnan(req_.goal_x_mm)) goal = Vec2(backGoalX(static_cast<float>(box_.length_mm),
+                                                        static_cast<float>(tune_.standoff_mm)), 0.0);
+  // The robot's origin cannot stand closer to the outline than its half width.
+  if (pilot::outlineDistance(box_, pilot::fromObject(box_, goal)) < fp_.half_width_mm) {
+    finish(msg::PilotEvent::kFailure, msg::PilotEvent::kUnreachable, "goal overlaps the box", 0.0, 0.0, now);
+    return;
+  }
+  const GotoParams gp = gotoParams(goal, std::isnan(req_.goal_theta_rad) ? kNaN : req_.goal_theta_rad,
+                                   tune_.arrive_mm, tune_.arrive_rad);
+  if (approachStep(gp, now)) {
+    const Pose g = pilot::gotoGoal(box_, gp);
+    const Pose r = robotPose();
+    char text[48];
+    const double e = std::hypot(g.x - r.x, g.y - r.y);
+    const double et = angleDiff(g.theta, r.theta);
+    std::snprintf(text, sizeof text, "at goal: %.0f mm %.1f deg", e, et * 57.29578);
+    finish(msg::PilotEvent::kSuccess, msg::PilotEvent::kNone, text, e, et, now);
+  }
+}
+
+// Updates the adaptation from the last stroke, if any, and the stuck count.
+void Pilot::observeStroke() {
+  if (!stroke_.valid) return;
+  stroke_.valid = false;
+  const double travel = stroke_.forward_mm - stroke_.gap_mm;   // pusher travel after contact (planned)
+  const Pose rel = stroke_.box_before.pose.inverse() * box_.pose;   // motion in the old box frame
+  PushResponse obs;
+  obs.dx = rel.x;
+  obs.dy = rel.y;
+  obs.dtheta = rel.theta;
+  const PushResponse pred = pilot::predictPush(stroke_.box_before, stroke_.prim, fp_);
+  if (req_.kind == msg::PilotRequest::kPushToPose) {
+    if (pose_prim_face_ >= 0) adapt_[pose_prim_face_][pose_prim_off_].update(pred, obs, travel);
+  } else {
+    push_adapt_.update(pred, obs, travel);
+  }
+  const double moved = std::hypot(rel.x, rel.y);
+  if (travel >= 40.0 && moved < 0.15 * travel && std::fabs(rel.theta) < 0.03) ++stuck_;
+  else if (travel >= 40.0) stuck_ = 0;
+}
+
+void Pilot::decidePush(std::uint64_t now) {
+  observeStroke();
+  if (stuck_ >= 2) {
+    finish(msg::PilotEvent::kFailure, msg::PilotEvent::kBoxStuck, "box does not move when pushed", 0.0, 0.0, now);
+    return;
+  }
+  const double alpha = req_.push_angle_rad;
+  const double D = req_.push_distance_mm, R = req_.push_rotation_rad;
+  // Progress since the first stroke, in the drift-corrected world.
+  const Pose now_w = world_from_odom_ * box_.pose;
+  const double disp = have_start_ ? std::hypot(now_w.x - start_box_.pose.x, now_w.y - start_box_.pose.y) : 0.0;
+  const double rot = have_start_ ? angleDiff(now_w.theta, start_box_.pose.theta) : 0.0;
+  const double tol_t = std::max(5.0, 0.03 * D);
+  const bool done_t = D <= 0.0 || disp >= D - tol_t;
+  const bool done_r = R == 0.0f || (R > 0.0f ? rot >= R - 0.035 : rot <= R + 0.035);
+  if (pushing_ && done_t && done_r) {
+    char text[48];
+    std::snprintf(text, sizeof text, "pushed %.0f mm, turned %.1f deg", disp, rot * 57.29578);
+    finish(msg::PilotEvent::kSuccess, msg::PilotEvent::kNone, text, std::fabs(disp - D), rot - R, now);
+    return;
+  }
+  // The line of action, object-centric: through the requested start
+  // position (or through the centre when none is given) along alpha.
+  Vec2 start_obj(req_.goal_x_mm, req_.goal_y_mm);
+  if (std::isnan(req_.goal_x_mm)) {
+    const double back = support(box_, alpha) + fp_.front_mm + tune_.standoff_mm;
+    start_obj = Vec2(-back * std::cos(alpha), -back * std::sin(alpha));
+  }
+  // The nearest face-normal primitive gives the prior for this line.
+  PushPrimitive prim;
+  int face = static_cast<int>(std::lround(normalizeAngle(alpha) / 1.5707963267948966));
+  prim.face = (face % 4 + 4) % 4;
+  const double fa = pilot::faceAngle(prim.face);
+  prim.offset_mm = -std::sin(fa) * start_obj.x() + std::cos(fa) * start_obj.y();
+  push_prim_ = prim;
+  // Travel after contact still needed, scaled by how the box responded so far.
+  const PushResponse resp = push_adapt_.apply(pilot::predictPush(box_, prim, fp_));
+  double travel = 1e9;
+  if (!done_t) travel = std::min(travel, (D - disp) / std::max(0.2, std::hypot(resp.dx, resp.dy)));
+  if (!done_r) {
+    const double k = std::fabs(resp.dtheta) > 1e-4 ? std::fabs(resp.dtheta) : 5e-4;
+    // Approach the requested rotation from below: the box's turn rate is
+    // the least certain part of the pushing model.
+    travel = std::min(travel, std::min(0.8 * std::fabs(R - rot), 0.2) / k);
+  }
+  strokeOrApproach(start_obj, alpha, prim, std::max(travel, 5.0), now);
+}
+
+bool Pilot::strokeOrApproach(const Vec2& start_obj, double alpha, const PushPrimitive& prim,
+                             double travel_mm, std::uint64_t now) {
+  const LineOfAction line = pilot::lineOfAction(box_, start_obj, alpha);
+  const Pose r = robotPose();
+  const Vec2 u(std::cos(line.heading), std::sin(line.heading));
+  const double along = u.dot(Vec2(r.x - box_.pose.x, r.y - box_.pose.y));
+  const double lateral = pilot::sideOfLine(line, Vec2(r.x, r.y));
+  const double heading_err = angleDiff(line.heading, r.theta);
+  const double depth = support(box_, alpha);
+  // Placed for a stroke: behind the box on the line, roughly facing along it.
+  const bool placed = along < -(depth + fp_.front_mm - 25.0) && std::fabs(lateral) < 60.0 &&
+                      std::fabs(heading_err) < 0.35;
+  if (!pushing_ || !placed) {
+    if (pushing_) {   // lost the line (the box turned away): approach again
+      pushing_ = false;
+      if (++approaches_ > std::max<int>(req_.max_retries, 1)) {
+        finish(msg::PilotEvent::kFailure, msg::PilotEvent::kRetriesExhausted,
+               "lost the line of action too often", 0.0, 0.0, now);
+        return false;
+      }
+    }
+    const GotoParams gp = gotoParams(start_obj, alpha, tune_.push_start_mm, tune_.push_start_rad);
+    if (!approachStep(gp, now)) return true;
+    pushing_ = true;
+  }
+  if (!have_start_) {   // the push begins here
+    start_box_ = box_;
+    start_box_.pose = world_from_odom_ * box_.pose;
+    have_start_ = true;
+  }
+  msg::Waypoint w[4];
+  std::uint32_t n = 0;
+  Pose p = r;
+  bool ok = true;
+  double gap = pilot::chestGap(box_, Pose(r.x, r.y, line.heading), fp_);
+  double s = pilot::sidestepOntoLine(line, Pose(r.x, r.y, line.heading), &ok);
+  if (gap >= 0.0 && gap < 20.0 && (std::fabs(heading_err) > 0.12 || std::fabs(s) > 25.0)) {
+    w[n++] = forward(-80.0);   // in contact and off the line: back off before correcting
+    p = p * Pose(-80.0, 0.0, 0.0);
+  }
+  const double dturn = angleDiff(line.heading, p.theta);
+  if (std::fabs(dturn) > 0.02) w[n++] = turn(dturn);
+  p = Pose(p.x, p.y, line.heading);
+  s = pilot::sidestepOntoLine(line, p, &ok);
+  if (std::fabs(s) > 4.0) w[n++] = sidestep(s);
+  p = p * Pose(0.0, s, 0.0);
+  gap = pilot::chestGap(box_, p, fp_);
+  if (gap < 0.0) {   // the line misses the box (it turned too far): approach again
+    pushing_ = false;
+    enterModel(now, now);
+    return true;
+  }
+  const double fwd = std::min(gap + travel_mm, static_cast<double>(req_.max_walk_mm));
+  w[n++] = forward(fwd);
+  phase_ = Phase::kPush;
+  stroke_.valid = true;
+  stroke_.prim = prim;
+  stroke_.box_before = box_;
+  stroke_.gap_mm = std::max(0.0, gap);
+  stroke_.forward_mm = fwd;
+  stroke_.odo_start_mm = odom_.distance_mm;
+  ++strokes_;
+  sendWalk(w, n, now);
+  return true;
+}
+
+void Pilot::decidePushToPose(std::uint64_t now) {
+  observeStroke();
+  if (stuck_ >= 2) {
+    finish(msg::PilotEvent::kFailure, msg::PilotEvent::kBoxStuck, "box does not move when pushed", 0.0, 0.0, now);
+    return;
+  }
+  // The goal in the odometry frame, through the drift correction.
+  const Pose goal = world_from_odom_.inverse() * Pose(req_.world_x_mm, req_.world_y_mm, req_.world_theta_rad);
+  const Vec2 ep(goal.x - box_.pose.x, goal.y - box_.pose.y);
+  const double eth = angleDiff(goal.theta, box_.pose.theta);
+  if (ep.norm() <= tune_.pose_tolerance_mm && std::fabs(eth) <= tune_.pose_tolerance_rad) {
+    char text[48];
+    std::snprintf(text, sizeof text, "box at pose: %.0f mm %.1f deg", ep.norm(), eth * 57.29578);
+    finish(msg::PilotEvent::kSuccess, msg::PilotEvent::kNone, text, ep.norm(), eth, now);
+    return;
+  }
+  if (strokes_ >= tune_.max_strokes) {
+    finish(msg::PilotEvent::kFailure, msg::PilotEvent::kRetriesExhausted, "pushes exhausted", ep.norm(), eth, now);
+    return;
+  }
+  // Greedy choice over pushing primitives: the face, the offset of the line
+  // of action and the travel whose predicted box motion (pushing model
+  // scaled by what earlier pushes of that kind did) leaves the smallest
+  // pose error; changing face costs a walk around the box.
+  constexpr double kMm = 50.0, kRad = 0.1745;
+  const double c = std::cos(box_.pose.theta), sn = std::sin(box_.pose.theta);
+  auto cost = [&](const Vec2& e, double et) {
+    return (e.x() * e.x() + e.y() * e.y()) / (kMm * kMm) + et * et / (kRad * kRad);
+  };
+  const double cost_now = cost(ep, eth);
+  double best = 1e30, best_raw = 1e30, best_travel = 0.0;
+  PushPrimitive best_prim;
+  int best_face = -1, best_off = -1;
+  for (int face = 0; face < 4; ++face) {
+    const double usable = std::max(0.0, pilot::faceHalfLength(box_, face) - 10.0);
+    for (int k = 0; k < 5; ++k) {
+      if (k != 2 && usable < 1.0) continue;
+      PushPrimitive prim;
+      prim.face = face;
+      prim.offset_mm = kOffsetFraction[k] * usable;
+      const PushResponse resp = adapt_[face][k].apply(pilot::predictPush(box_, prim, fp_));
+      // World motion per mm of travel; the best travel for a linear response
+      // minimises the weighted squared error in closed form.
+      const Vec2 a(c * resp.dx - sn * resp.dy, sn * resp.dx + c * resp.dy);
+      const double den = a.squaredNorm() / (kMm * kMm) + resp.dtheta * resp.dtheta / (kRad * kRad);
+      if (den < 1e-12) continue;
+      const double num = ep.dot(a) / (kMm * kMm) + eth * resp.dtheta / (kRad * kRad);
+      const double t = clampd(num / den, 0.0, 150.0);
+      if (t < 5.0) continue;
+      const double raw = cost(ep - t * a, eth - t * resp.dtheta);
+      double penalty = 0.0;
+      if (face != pose_prim_face_) penalty = 0.3;
+      else if (k != pose_prim_off_) penalty = 0.05;
+      if (raw + penalty < best) {
+        best = raw + penalty;
+        best_raw = raw;
+        best_prim = prim;
+        best_face = face;
+        best_off = k;
+        best_travel = t;
+      }
+    }
+  }
+  if (best_face < 0 || best_raw > 0.9 * cost_now) {
+    finish(msg::PilotEvent::kFailure, msg::PilotEvent::kUnreachable, "no push improves the pose", ep.norm(), eth,
+           now);
+    return;
+  }
+  if (best_face != pose_prim_face_ || best_off != pose_prim_off_) pushing_ = false;   // new start pose
+  pose_prim_face_ = best_face;
+  pose_prim_off_ = best_off;
+  const Vec2 start = pilot::pushStart(box_, best_prim, fp_, tune_.standoff_mm);
+  strokeOrApproach(start, pilot::faceAngle(best_face), best_prim, best_travel, now);
+}
+
+}  // namespace hakobu::control

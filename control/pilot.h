@@ -1,0 +1,185 @@
+// The Pilot: GotoTarget, PushTarget and PushToPose as state machines
+// (thesis section IV, DESIGN.md "Approach and push").  Library code hosted
+// by the cognition object; it knows messages but no ports or clocks.
+//
+//   IN   msg::PilotRequest  request() / stop()
+//        msg::TargetModel   onTarget()          the box, world (odometry) frame
+//        msg::Odometry      onOdometry()        the robot, same frame
+//        msg::WaypointStatus onWaypointStatus() progress of our queues
+//        time               tick(now_us)        advances the state machine
+//   OUT  msg::WaypointQueue popWaypoints()      short walks (<= max_walk_mm)
+//        msg::HeadCommand   popHead()           look at the box / scan
+//        msg::PilotEvent    popEvent()          exactly one per request
+//
+// Cycle: model (wait for a view of the box taken after the robot stopped)
+// -> plan one short walk -> walk -> model ...  Every request ends in exactly
+// one PilotEvent: success, or failure/abort with a reason.  A new request
+// while one runs aborts the running one first; kStop aborts at once.
+//
+// Robot-side: fixed-size state, no heap, no exceptions.
+#pragma once
+
+#include <cstdint>
+
+#include "control/pilot_geometry.h"
+#include "control/pilot_push_model.h"
+#include "firmware/msg/HeadCommand.h"
+#include "firmware/msg/Odometry.h"
+#include "firmware/msg/PilotEvent.h"
+#include "firmware/msg/PilotRequest.h"
+#include "firmware/msg/TargetModel.h"
+#include "firmware/msg/WaypointQueue.h"
+#include "firmware/msg/WaypointStatus.h"
+
+namespace hakobu::control {
+
+// The thesis' first implementation (used when a request field is 0).
+constexpr float kDefaultSafeDistanceMm = 300.0f;   // from the box OUTLINE
+constexpr float kDefaultSubtendAngleRad = 0.2f;
+constexpr float kDefaultApproachAngleRad = 0.1f;
+constexpr float kDefaultMaxWalkMm = 200.0f;        // walked before re-modelling
+constexpr std::uint8_t kDefaultMaxRetries = 3;
+
+// A request of `kind` with every field at its default: goal at the box's
+// back facing it, reacquire by head scan then body turn, no time limit.
+msg::PilotRequest makePilotRequest(msg::PilotRequest::Kind kind, std::uint32_t request_id);
+
+// The approach goal of "the back of the box" for the default footprint:
+// object-centric x (mm), chest standoff_mm behind the back face.
+float backGoalX(float box_length_mm, float standoff_mm);
+
+struct PilotTuning {
+  double arrive_mm = 15.0;             // goto: position tolerance (mm)
+  double arrive_rad = 0.05;            // goto: heading tolerance (rad)
+  double push_start_mm = 30.0;         // push: start pose tolerance (mm)
+  double push_start_rad = 0.08;
+  double standoff_mm = 60.0;           // chest to face at a push start (mm)
+  double pose_tolerance_mm = 25.0;     // PushToPose: stop within (mm)
+  double pose_tolerance_rad = 0.06;    // (rad)
+  int views_to_average = 4;            // fresh views averaged before each decision
+  std::uint64_t settle_us = 150000;    // a view counts once this long after a walk (us)
+  std::uint64_t model_timeout_us = 2500000;  // wait for a fresh view (us)
+  std::uint64_t scan_us = 3000000;     // one head scan (us)
+  double speed_mm_s = 150.0;           // expected walk speed, for walk time-outs
+  double turn_rad_s = 1.0;
+  int max_cycles = 150;                // re-model/re-plan cycles per request
+  int max_strokes = 60;                // PushToPose: pushes
+};
+
+class Pilot {
+ public:
+  enum class State : std::uint8_t { kIdle, kModel, kReacquire, kWalk };
+  enum class Phase : std::uint8_t { kNone, kModel, kApproach, kPush };
+
+  explicit Pilot(const PilotTuning& tuning = PilotTuning());
+
+  // Starts a request (a running one ends first with kAborted).  Fields at 0
+  // take the defaults above.  A bad request ends at once with kBadRequest
+  // and returns false.
+  bool request(const msg::PilotRequest& r, std::uint64_t now_us);
+  // Aborts the running request at once: an abort queue to locomotion and a
+  // kAborted/kStopped event.
+  void stop(std::uint64_t now_us);
+
+  void onOdometry(const msg::Odometry& o);
+  void onTarget(const msg::TargetModel& m);
+  void onWaypointStatus(const msg::WaypointStatus& s);
+  void tick(std::uint64_t now_us);
+
+  bool popWaypoints(msg::WaypointQueue* out);
+  bool popHead(msg::HeadCommand* out);
+  bool popEvent(msg::PilotEvent* out);
+
+  bool busy() const { return active_; }
+  State state() const { return state_; }
+  Phase phase() const { return phase_; }
+  int cycles() const { return cycles_; }
+  const msg::PilotRequest& currentRequest() const { return req_; }
+  // The box at the first push stroke (corrected world) and now (odometry frame).
+  const pilot::Box& startBox() const { return start_box_; }
+  const pilot::Box& box() const { return box_; }
+
+ private:
+  struct Stroke {
+    bool valid = false;
+    pilot::PushPrimitive prim;
+    pilot::Box box_before;
+    double gap_mm = 0.0;        // chest to face when the forward walk began
+    double forward_mm = 0.0;    // planned forward walk
+    double odo_start_mm = 0.0;  // odometry distance when the queue was sent
+  };
+
+  void decide(std::uint64_t now);
+  void decideGoto(std::uint64_t now);
+  void decidePush(std::uint64_t now);
+  void decidePushToPose(std::uint64_t now);
+  void decideLook(std::uint64_t now);
+  // Walks one approach step toward goal (object-centric); true when arrived.
+  bool approachStep(const pilot::GotoParams& gp, std::uint64_t now);
+  // One push stroke along prim for travel_mm after contact; false when the
+  // robot is not placed for it (the caller approaches first).
+  // false when the request ended.
+  bool strokeOrApproach(const pilot::Vec2& start_object, double push_angle_object,
+                        const pilot::PushPrimitive& prim, double travel_mm, std::uint64_t now);
+  void observeStroke();
+
+  pilot::GotoParams gotoParams(const pilot::Vec2& goal_object, double goal_theta_object,
+                               double arrive_mm, double arrive_rad) const;
+  pilot::Pose robotPose() const;
+  bool modelFresh() const;
+  bool modelComplete() const;
+  void sendWalk(const msg::Waypoint* w, std::uint32_t n, std::uint64_t now);
+  void lookAtBox();
+  void headScan();
+  void enterModel(std::uint64_t now, std::uint64_t views_after_us);
+  void finish(std::uint8_t result, std::uint8_t reason, const char* text, double err_mm,
+              double err_rad, std::uint64_t now);
+  void pushEvent(const msg::PilotEvent& e);
+
+  PilotTuning tune_;
+  pilot::Footprint fp_;
+  msg::PilotRequest req_{};
+  bool active_ = false;
+  State state_ = State::kIdle;
+  Phase phase_ = Phase::kNone;
+  std::uint64_t start_us_ = 0, state_since_us_ = 0, views_after_us_ = 0, walk_deadline_us_ = 0;
+  std::uint32_t next_queue_id_ = 1, walking_queue_id_ = 0;
+  int cycles_ = 0, reacquire_attempts_ = 0, strokes_ = 0, stuck_ = 0, approaches_ = 0;
+  int reacquire_step_ = 0;
+
+  msg::Odometry odom_{};
+  bool have_odom_ = false;
+  msg::TargetModel model_{};
+  bool have_model_ = false;
+  msg::WaypointStatus status_{};
+  bool have_status_ = false;
+
+  pilot::Box box_;             // as modelled now, odometry frame
+  pilot::Box start_box_;       // at the first push stroke, drift-corrected world
+  bool have_box_ = false, have_start_ = false;
+  pilot::Pose world_from_odom_;   // odometry drift correction (see decide())
+  pilot::Pose box_world_;         // the box in the corrected world
+  bool have_anchor_ = false;
+  int avg_n_ = 0;                 // views averaged for the next decision
+  double avg_x_ = 0.0, avg_y_ = 0.0, avg_c_ = 0.0, avg_s_ = 0.0;
+  std::uint64_t avg_last_us_ = 0;
+  bool pushing_ = false;       // PushTarget: start pose reached, strokes under way
+  Stroke stroke_;
+  pilot::PushPrimitive push_prim_;          // PushTarget: the request's line of action
+  pilot::PushAdaptation push_adapt_;        // PushTarget
+  pilot::PushAdaptation adapt_[4][5];       // PushToPose: per face and offset class
+  int pose_prim_face_ = -1, pose_prim_off_ = -1;
+
+  msg::WaypointQueue out_queue_{};
+  bool out_queue_ready_ = false;
+  msg::HeadCommand out_head_{};
+  bool out_head_ready_ = false;
+  std::uint32_t head_seq_ = 0;
+  static constexpr int kEventSlots = 4;
+  msg::PilotEvent events_[kEventSlots];
+  int event_head_ = 0, event_count_ = 0;
+};
+
+const char* pilotReasonName(std::uint8_t reason);   // "NONE", "TARGET_LOST", ...
+
+}  // namespace hakobu::control

@@ -1,0 +1,141 @@
+// The Pilot closed-loop in the plan-level world (noisy odometry, noisy
+// observed model, quasi-static box pushing): small versions of the
+// evaluation suites, the world's own physics, and the suite's outputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "tools/eval/eval.h"
+
+namespace hakobu::eval {
+namespace {
+
+TEST(PlanWorld, ExecutorOdometryErrorAndPushing) {
+  WorldConfig c;
+  c.box.pose = Pose(600.0, 0.0, 0.0);
+  c.box.length_mm = 300.0;
+  c.box.width_mm = 200.0;
+  c.robot = Pose(0.0, 0.0, 0.0);
+  c.odo_scale_error = 0.1;   // walks 10 % further than it believes
+  c.odo_noise_mm_per_sqrt_mm = 0.0;
+  c.odo_noise_rad_per_sqrt_mm = 0.0;
+  c.push_rot_noise_rad_per_sqrt_mm = 0.0;
+  PlanWorld w(c);
+  msg::WaypointQueue q{};
+  q.queue_id = 3;
+  q.num_waypoints = 1;
+  q.waypoints[0].kind = msg::Waypoint::kEgocentric;
+  q.waypoints[0].x_mm = 300.0f;
+  w.command(q);
+  std::uint64_t now = 0;
+  for (int i = 0; i < 200; ++i) w.step(now += 32000, 0.032);
+  EXPECT_EQ(w.status().state, msg::WaypointStatus::kDone);
+  EXPECT_EQ(w.status().queue_id, 3u);
+  EXPECT_NEAR(w.odometry().x_mm, 300.0, 0.5);
+  EXPECT_NEAR(w.trueRobot().x, 330.0, 0.5);
+  EXPECT_FALSE(w.touching());
+  // Walk into the back face (at x = 450): the chest (120 mm ahead) meets it
+  // at true x = 330, then the box moves with it, centred: no rotation.
+  q.queue_id = 4;
+  q.waypoints[0].x_mm = 200.0f;
+  w.command(q);
+  for (int i = 0; i < 200; ++i) w.step(now += 32000, 0.032);
+  EXPECT_NEAR(w.trueRobot().x, 550.0, 1.0);
+  EXPECT_NEAR(w.trueBox().pose.x, 550.0 + 120.0 + 150.0, 2.0);
+  EXPECT_NEAR(w.trueBox().pose.theta, 0.0, 1e-3);
+  EXPECT_TRUE(w.chestContact() || w.touching());
+}
+
+TEST(PlanWorld, OffCentrePushTurnsTheBoxClockwiseWhenPushedLeftOfCentre) {
+  WorldConfig c;
+  c.box.pose = Pose(400.0, 0.0, 0.0);
+  c.box.length_mm = 200.0;
+  c.box.width_mm = 400.0;      // a wide back face
+  c.robot = Pose(0.0, 150.0, 0.0);   // chest 150 mm left of the centre line
+  c.odo_noise_mm_per_sqrt_mm = 0.0;
+  c.odo_noise_rad_per_sqrt_mm = 0.0;
+  c.push_rot_noise_rad_per_sqrt_mm = 0.0;
+  PlanWorld w(c);
+  msg::WaypointQueue q{};
+  q.queue_id = 1;
+  q.num_waypoints = 1;
+  q.waypoints[0].kind = msg::Waypoint::kEgocentric;
+  q.waypoints[0].x_mm = 300.0f;
+  w.command(q);
+  std::uint64_t now = 0;
+  for (int i = 0; i < 200; ++i) w.step(now += 32000, 0.032);
+  EXPECT_LT(w.trueBox().pose.theta, -0.05);
+  EXPECT_GT(w.trueBox().pose.x, 420.0);
+}
+
+TEST(PlanWorld, ViewsAreInTheOdometryFrame) {
+  WorldConfig c;
+  c.box.pose = Pose(800.0, 0.0, 0.0);
+  c.box.length_mm = 300.0;
+  c.box.width_mm = 200.0;
+  c.robot = Pose(0.0, 0.0, 0.0);
+  c.odo_turn_error = 0.2;
+  c.obs_sigma_mm = c.obs_sigma_per_m = c.obs_sigma_rad = 0.0;
+  c.odo_noise_mm_per_sqrt_mm = c.odo_noise_rad_per_sqrt_mm = 0.0;
+  PlanWorld w(c);
+  msg::WaypointQueue q{};
+  q.num_waypoints = 1;
+  q.waypoints[0].kind = msg::Waypoint::kTurn;
+  q.waypoints[0].theta_rad = 0.5f;
+  w.command(q);
+  std::uint64_t now = 0;
+  msg::TargetModel m{};
+  bool seen = false;
+  for (int i = 0; i < 100; ++i) {
+    w.step(now += 32000, 0.032);
+    seen = w.view(&m) || seen;
+  }
+  ASSERT_TRUE(seen);
+  // The robot turned 0.6 rad but believes 0.5: the box appears rotated by -0.1 about the robot.
+  EXPECT_NEAR(m.x_mm, 800.0 * std::cos(-0.1), 1.0);
+  EXPECT_NEAR(m.y_mm, 800.0 * std::sin(-0.1), 1.0);
+  EXPECT_NEAR(m.orientation_rad, -0.1, 1e-4);
+}
+
+TEST(PilotEval, SmallSuitesMeetTheirTargets) {
+  struct Case { Suite s; int n; double min_rate; };
+  const Case cases[] = {{Suite::kGoto, 12, 0.9}, {Suite::kPush, 12, 0.75}, {Suite::kPushTo, 6, 0.4},
+                        {Suite::kFaults, 12, 0.85}};
+  for (const Case& c : cases) {
+    SuiteOptions o;
+    o.suite = c.s;
+    o.trials = c.n;
+    o.seed = 5;
+    const SuiteResult r = runSuite(o, nullptr);
+    EXPECT_GE(r.success_rate, c.min_rate) << resultsTable(r);
+    EXPECT_EQ(r.hung, 0) << suiteName(c.s);
+    if (c.s == Suite::kGoto) {
+      EXPECT_EQ(r.contacts_during_approach, 0);
+    }
+  }
+}
+
+TEST(PilotEval, JsonHasTheIssuesShape) {
+  SuiteOptions o;
+  o.suite = Suite::kGoto;
+  o.trials = 3;
+  o.seed = 2;
+  const SuiteResult r = runSuite(o, nullptr);
+  const std::string j = resultsJson(r);
+  for (const char* key : {"{\"suite\":\"goto\"", "\"trials\":3", "\"success_rate\":", "\"error_mm\":{\"median\":",
+                          "\"p95\":", "\"error_deg\":{\"median\":", "\"contacts_during_approach\":", "\"hung\":0",
+                          "\"failures\":{", "\"world\":\"plan-level\""})
+    EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
+  // Same seed, same numbers.
+  EXPECT_EQ(resultsJson(runSuite(o, nullptr)), j);
+}
+
+TEST(PilotEval, Percentile) {
+  EXPECT_DOUBLE_EQ(percentile({3.0, 1.0, 2.0}, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(percentile({1.0, 2.0, 3.0, 4.0, 5.0}, 0.95), 4.8);
+  EXPECT_DOUBLE_EQ(percentile({}, 0.5), 0.0);
+}
+
+}  // namespace
+}  // namespace hakobu::eval

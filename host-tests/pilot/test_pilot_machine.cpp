@@ -1,0 +1,270 @@
+// The Pilot's state machine against a tiny exact world: each waypoint is
+// walked exactly, the box is seen exactly, a pushed box moves with the
+// chest.  Checks termination and that every request ends in exactly one
+// event (success, failure with a reason, abort on stop).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "control/pilot.h"
+
+namespace hakobu::control {
+namespace {
+
+using pilot::Box;
+using pilot::Pose;
+using pilot::Vec2;
+
+struct ExactWorld {
+  Box box;
+  Pose robot;
+  bool visible = true;
+  bool stuck = false;
+  std::uint64_t now = 0;
+  std::uint32_t queue_id = 0;
+  std::uint8_t queue_state = msg::WaypointStatus::kIdle;
+  std::uint64_t busy_until = 0;
+  double distance = 0.0;
+  int aborts = 0, queues = 0, scans = 0;
+  std::vector<msg::PilotEvent> events;
+
+  void walk(const msg::WaypointQueue& q) {
+    ++queues;
+    queue_id = q.queue_id;
+    if (q.mode == msg::WaypointQueue::kAbort || q.mode == msg::WaypointQueue::kEmergencyStop) {
+      ++aborts;
+      queue_state = msg::WaypointStatus::kAborted;
+      return;
+    }
+    const pilot::Footprint fp = pilot::defaultFootprint();
+    for (std::uint32_t i = 0; i < q.num_waypoints; ++i) {
+      const msg::Waypoint& w = q.waypoints[i];
+      Pose step(w.x_mm, w.y_mm, w.theta_rad);
+      if (w.kind == msg::Waypoint::kTurn) step = Pose(0.0, 0.0, w.theta_rad);
+      if (w.kind == msg::Waypoint::kSidestep) step = Pose(0.0, w.y_mm, 0.0);
+      if (w.kind == msg::Waypoint::kEgocentric && w.y_mm == 0.0f && w.theta_rad == 0.0f && w.x_mm > 0.0f) {
+        // Forward: the box moves with the chest beyond the gap.
+        const double gap = pilot::chestGap(box, robot, fp);
+        if (gap >= 0.0 && w.x_mm > gap) {
+          const double push = w.x_mm - gap;
+          if (stuck) step = Pose(gap, 0.0, 0.0);
+          else box.pose = Pose(box.pose.x + push * std::cos(robot.theta), box.pose.y + push * std::sin(robot.theta),
+                               box.pose.theta);
+        }
+      }
+      distance += std::hypot(step.x, step.y);
+      robot = robot * step;
+    }
+    queue_state = msg::WaypointStatus::kRunning;
+    busy_until = now + 500000;
+  }
+
+  // Runs until an event or max_s; returns the number of events seen.
+  int run(Pilot& p, double max_s, const msg::PilotRequest* req = nullptr) {
+    if (req) p.request(*req, now);
+    const std::uint64_t end = now + static_cast<std::uint64_t>(max_s * 1e6);
+    const std::size_t before = events.size();
+    while (now < end) {
+      now += 32000;
+      if (queue_state == msg::WaypointStatus::kRunning && now >= busy_until) queue_state = msg::WaypointStatus::kDone;
+      msg::Odometry o{};
+      o.timestamp_us = now;
+      o.x_mm = static_cast<float>(robot.x);
+      o.y_mm = static_cast<float>(robot.y);
+      o.theta_rad = static_cast<float>(robot.theta);
+      o.distance_mm = static_cast<float>(distance);
+      p.onOdometry(o);
+      msg::WaypointStatus s{};
+      s.queue_id = queue_id;
+      s.state = queue_state;
+      p.onWaypointStatus(s);
+      if (visible && now % 256000 == 0) {
+        msg::TargetModel m{};
+        m.timestamp_us = now;
+        m.present = 1;
+        m.resolved = 1;
+        m.x_mm = static_cast<float>(box.pose.x);
+        m.y_mm = static_cast<float>(box.pose.y);
+        m.orientation_rad = static_cast<float>(box.pose.theta);
+        m.length_mm = static_cast<float>(box.length_mm);
+        m.width_mm = static_cast<float>(box.width_mm);
+        m.height_mm = 100.0f;
+        p.onTarget(m);
+      }
+      p.tick(now);
+      msg::WaypointQueue q;
+      while (p.popWaypoints(&q)) walk(q);
+      msg::HeadCommand h;
+      while (p.popHead(&h))
+        if (h.mode == msg::HeadCommand::kScan) ++scans;
+      msg::PilotEvent e;
+      while (p.popEvent(&e)) events.push_back(e);
+      if (events.size() > before && !p.busy()) break;
+    }
+    return static_cast<int>(events.size() - before);
+  }
+};
+
+ExactWorld frontOfBox() {
+  ExactWorld w;
+  w.box.pose = Pose(600.0, 100.0, 0.5);
+  w.box.length_mm = 400.0;
+  w.box.width_mm = 200.0;
+  // In front of the box, facing it.
+  const Vec2 p = w.box.pose.transform(Vec2(700.0, 100.0));
+  w.robot = Pose(p.x(), p.y(), w.box.pose.theta + 3.14159);
+  return w;
+}
+
+TEST(PilotMachine, GotoBackOfBoxEndsWithOneSuccessAtTheGoal) {
+  ExactWorld w = frontOfBox();
+  Pilot p;
+  const msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kGotoTarget, 7);
+  EXPECT_EQ(r.safe_distance_mm, 300.0f);
+  EXPECT_FLOAT_EQ(r.subtend_angle_rad, 0.2f);
+  EXPECT_FLOAT_EQ(r.approach_angle_rad, 0.1f);
+  EXPECT_EQ(r.max_walk_mm, 200.0f);
+  ASSERT_EQ(w.run(p, 300.0, &r), 1);
+  EXPECT_EQ(w.events[0].request_id, 7u);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess);
+  EXPECT_GT(p.cycles(), 5);   // it had to circle
+  const Vec2 g = w.box.pose.transform(Vec2(backGoalX(400.0f, 60.0f), 0.0));
+  EXPECT_LT(std::hypot(w.robot.x - g.x(), w.robot.y - g.y()), 15.0);
+  EXPECT_LT(std::fabs(angleDiff(w.box.pose.theta, w.robot.theta)), 0.05);   // facing the box
+  EXPECT_EQ(w.run(p, 5.0), 0);   // nothing more
+}
+
+TEST(PilotMachine, PushTargetPushesTheRequestedDistanceAndStops) {
+  ExactWorld w = frontOfBox();
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 8);
+  r.push_angle_rad = 0.0f;   // push forward, from the back
+  r.push_distance_mm = 400.0f;
+  const Box start = w.box;
+  ASSERT_EQ(w.run(p, 400.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
+  EXPECT_NEAR(moved, 400.0, 20.0);
+  // Along the box's own +x.
+  const Vec2 d = start.pose.inverseTransform(Vec2(w.box.pose.x, w.box.pose.y));
+  EXPECT_GT(d.x(), 380.0);
+  EXPECT_LT(std::fabs(d.y()), 10.0);
+}
+
+TEST(PilotMachine, PushFromEverySide) {
+  for (int face = 0; face < 4; ++face) {
+    ExactWorld w = frontOfBox();
+    Pilot p;
+    msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 20 + face);
+    r.push_angle_rad = static_cast<float>(pilot::faceAngle(face));
+    r.push_distance_mm = 250.0f;
+    const Box start = w.box;
+    ASSERT_EQ(w.run(p, 400.0, &r), 1) << face;
+    EXPECT_EQ(w.events.back().result, msg::PilotEvent::kSuccess) << face << " " << w.events.back().text;
+    const Vec2 d = start.pose.inverseTransform(Vec2(w.box.pose.x, w.box.pose.y));
+    EXPECT_NEAR(d.x(), 250.0 * std::cos(pilot::faceAngle(face)), 20.0) << face;
+    EXPECT_NEAR(d.y(), 250.0 * std::sin(pilot::faceAngle(face)), 20.0) << face;
+  }
+}
+
+TEST(PilotMachine, StuckBoxFailsWithReason) {
+  ExactWorld w = frontOfBox();
+  w.stuck = true;
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 9);
+  r.push_distance_mm = 300.0f;
+  ASSERT_EQ(w.run(p, 400.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kFailure);
+  EXPECT_EQ(w.events[0].reason, msg::PilotEvent::kBoxStuck);
+}
+
+TEST(PilotMachine, LostTargetScansTurnsThenFails) {
+  ExactWorld w = frontOfBox();
+  w.visible = false;
+  Pilot p;
+  const msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kGotoTarget, 10);
+  ASSERT_EQ(w.run(p, 120.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kFailure);
+  EXPECT_EQ(w.events[0].reason, msg::PilotEvent::kTargetLost);
+  EXPECT_EQ(w.scans, kDefaultMaxRetries);
+  EXPECT_GE(w.queues, kDefaultMaxRetries);   // body turns between scans
+}
+
+TEST(PilotMachine, BadRequestEndsAtOnce) {
+  ExactWorld w = frontOfBox();
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 11);   // no distance, no rotation
+  EXPECT_FALSE(p.request(r, 0));
+  msg::PilotEvent e;
+  ASSERT_TRUE(p.popEvent(&e));
+  EXPECT_EQ(e.reason, msg::PilotEvent::kBadRequest);
+  EXPECT_FALSE(p.popEvent(&e));
+  EXPECT_FALSE(p.busy());
+  r = makePilotRequest(msg::PilotRequest::kGotoTarget, 12);
+  r.subtend_angle_rad = -1.0f;
+  EXPECT_FALSE(p.request(r, 0));
+  ASSERT_TRUE(p.popEvent(&e));
+  EXPECT_EQ(e.request_id, 12u);
+  EXPECT_EQ(e.reason, msg::PilotEvent::kBadRequest);
+}
+
+TEST(PilotMachine, StopAbortsAtOnceAndNewRequestSupersedes) {
+  ExactWorld w = frontOfBox();
+  Pilot p;
+  const msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kGotoTarget, 13);
+  EXPECT_EQ(w.run(p, 3.0, &r), 0);   // under way
+  ASSERT_TRUE(p.busy());
+  // A new request aborts the running one first.
+  const msg::PilotRequest r2 = makePilotRequest(msg::PilotRequest::kGotoTarget, 14);
+  p.request(r2, w.now);
+  msg::PilotEvent e;
+  ASSERT_TRUE(p.popEvent(&e));
+  EXPECT_EQ(e.request_id, 13u);
+  EXPECT_EQ(e.result, msg::PilotEvent::kAborted);
+  EXPECT_TRUE(p.busy());
+  w.run(p, 2.0);
+  const int aborts = w.aborts;
+  msg::PilotRequest stop{};
+  stop.kind = msg::PilotRequest::kStop;
+  stop.request_id = 15;
+  p.request(stop, w.now);
+  EXPECT_FALSE(p.busy());
+  msg::WaypointQueue q;
+  ASSERT_TRUE(p.popWaypoints(&q));
+  EXPECT_EQ(q.mode, msg::WaypointQueue::kAbort);
+  w.walk(q);
+  EXPECT_EQ(w.aborts, aborts + 1);
+  ASSERT_TRUE(p.popEvent(&e));
+  EXPECT_EQ(e.request_id, 14u);
+  EXPECT_EQ(e.result, msg::PilotEvent::kAborted);
+  EXPECT_EQ(e.reason, msg::PilotEvent::kStopped);
+  ASSERT_TRUE(p.popEvent(&e));
+  EXPECT_EQ(e.request_id, 15u);
+  EXPECT_EQ(e.result, msg::PilotEvent::kSuccess);
+  EXPECT_FALSE(p.popEvent(&e));
+}
+
+TEST(PilotMachine, TimeLimitEndsTheRequest) {
+  ExactWorld w = frontOfBox();
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kGotoTarget, 16);
+  r.time_limit_s = 4.0f;
+  ASSERT_EQ(w.run(p, 30.0, &r), 1);
+  EXPECT_EQ(w.events[0].reason, msg::PilotEvent::kTimeout);
+}
+
+TEST(PilotMachine, PushToPoseReachesAGoalPose) {
+  ExactWorld w = frontOfBox();
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushToPose, 17);
+  r.world_x_mm = static_cast<float>(w.box.pose.x + 250.0);
+  r.world_y_mm = static_cast<float>(w.box.pose.y - 150.0);
+  r.world_theta_rad = static_cast<float>(w.box.pose.theta);
+  ASSERT_EQ(w.run(p, 900.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_LT(std::hypot(w.box.pose.x - r.world_x_mm, w.box.pose.y - r.world_y_mm), 40.0);
+}
+
+}  // namespace
+}  // namespace hakobu::control
