@@ -4,5 +4,5 @@
 # over TCP).  Host only.
 find_package(Threads REQUIRED)
 hakobu_host_library(hakobu_host
-  SOURCES queue.cpp runtime.cpp timers.cpp sim_loop.cpp realtime_loop.cpp tcp_console.cpp
+  SOURCES queue.cpp runtime.cpp timers.cpp sim_loop.cpp realtime_loop.cpp stub_check.cpp tcp_console.cpp
   DEPS hakobu_config hakobu_hal hakobu_console Threads::Threads)
