@@ -8,6 +8,13 @@ namespace {
 bool same(const char* a, const char* b) { return std::strcmp(a, b) == 0; }
 }  // namespace
 
+Runtime::~Runtime() {
+  for (ConnectionInfo& c : connections_) {
+    c.subject->bind(nullptr);
+    c.observer->bind(nullptr);
+  }
+}
+
 bool Runtime::add(hal::Object& object) {
   if (state_ != State::kCreated || find(object.name())) return false;
   objects_.push_back(&object);
@@ -123,13 +130,16 @@ bool Runtime::wire(const config::ConnectCfg& cfg, const WireOptions& options, co
     if (checkLine(c, cfg.file, errors, &p.subject, &p.observer)) pending.push_back(p);
   }
   if (errors->total() != errors_before) return false;
+  std::size_t connected = 0;
   for (const Pending& p : pending) {
     std::string why;
-    if (!connect(*p.subject, *p.observer, &why, p.line))
+    if (connect(*p.subject, *p.observer, &why, p.line))
+      ++connected;
+    else
       errors->add(cfg.file, p.line, "%s", why.c_str());   // only a duplicate of a code connection
   }
   if (result) {
-    result->connected = pending.size();
+    result->connected = connected;
     result->skipped = skipped;
   }
   return errors->total() == errors_before;

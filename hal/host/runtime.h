@@ -67,6 +67,7 @@ class Runtime : public hal::Transport {
   enum class State { kCreated, kInitialized, kStarted, kStopped, kDestroyed };
 
   Runtime() = default;
+  ~Runtime() override;   // unbinds every port it connected
   Runtime(const Runtime&) = delete;
   Runtime& operator=(const Runtime&) = delete;
 

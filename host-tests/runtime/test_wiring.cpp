@@ -172,3 +172,18 @@ TEST(LifeCycle, NothingIsDeliveredBeforeStartOrAfterStop) {
   EXPECT_EQ(r.consumer.cmds.size(), 1u);
   EXPECT_EQ(r.rt.queuedMessages(), 1u);
 }
+
+TEST(Wiring, PortsAreUnboundWhenTheRuntimeGoes) {
+  test::Producer producer;
+  test::Consumer consumer;
+  {
+    host::Runtime rt;
+    rt.add(producer);
+    rt.add(consumer);
+    std::string why;
+    ASSERT_TRUE(rt.connect(producer.cmd, consumer.cmd, &why)) << why;
+    EXPECT_TRUE(producer.cmd.connected());
+  }
+  EXPECT_FALSE(producer.cmd.connected());
+  EXPECT_FALSE(producer.sendCmd(1));
+}
