@@ -15,7 +15,19 @@ namespace {
 
 // A fixed scenario on the simulated clock; returns everything the monitor saw
 // and the final counters, as text.
-std::string runScenario() {
+struct Bytes : log::Sink {
+  std::vector<std::uint8_t> data;
+  bool write(const void* p, std::size_t n) override {
+    data.insert(data.end(), static_cast<const std::uint8_t*>(p), static_cast<const std::uint8_t*>(p) + n);
+    return true;
+  }
+};
+
+// *recorded receives the monitor's messages as a hakobu log.
+std::string runScenario(std::vector<std::uint8_t>* recorded) {
+  Bytes bytes;
+  log::LogWriter recorder(bytes);
+  recorder.begin();
   test::Producer producer;
   test::Consumer consumer;
   test::Monitor monitor;
@@ -27,6 +39,7 @@ std::string runScenario() {
   std::string text = test::kTestConnect;
   EXPECT_TRUE(rt.wireText(text.data(), text.size(), "CONNECT.CFG", {}, &errors));
   host::SimLoop loop(rt);
+  monitor.recorder = &recorder;
   rt.init(loop.clock());
   rt.start();
   std::uint32_t seq = 0, frame = 0;
@@ -49,15 +62,19 @@ std::string runScenario() {
   std::fclose(f);
   out += buf;
   out += "events " + std::to_string(loop.events()) + " now " + std::to_string(loop.nowUs()) + "\n";
+  *recorded = bytes.data;
   return out;
 }
 
 }  // namespace
 
 TEST(SimLoop, SameInputGivesTheSameOutputBitForBit) {
-  std::string a = runScenario();
-  std::string b = runScenario();
+  std::vector<std::uint8_t> log_a, log_b;
+  std::string a = runScenario(&log_a);
+  std::string b = runScenario(&log_b);
   EXPECT_EQ(a, b);
+  EXPECT_EQ(log_a, log_b);   // the recorded log, byte for byte
+  EXPECT_GT(log_a.size(), 126u * 80u);
   EXPECT_NE(a.find("rejected 3"), std::string::npos) << a;   // the burst of 5 into depth 2
   EXPECT_NE(a.find("t=1000000 d=126.000000\n"), std::string::npos) << a;   // commands at 0, 8 ms, ..., 1 s
   EXPECT_NE(a.find("events "), std::string::npos);

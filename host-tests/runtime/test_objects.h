@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/log/writer.h"
 #include "firmware/msg/all.h"
 #include "hal/object.h"
 
@@ -74,7 +75,9 @@ class Monitor : public hal::Object {
   Monitor() : hal::Object("Monitor") {}
   hal::Observer<msg::Odometry> odometry{this, "Odometry", &Monitor::onOdometry, hal::Overflow::kReject, 4};
   std::vector<std::string> seen;   // "t=..us d=.."
+  log::LogWriter* recorder = nullptr;   // when set, every message is logged too
   void onOdometry(const msg::Odometry& o) {
+    if (recorder) recorder->write(nowUs(), o);
     seen.push_back("t=" + std::to_string(o.timestamp_us) + " d=" + std::to_string(o.distance_mm));
   }
 };
