@@ -57,7 +57,7 @@ msg::Waypoint forward(double x) {
 
 // Distance from the centre of the box to its outline along object-centric direction a.
 double support(const Box& b, double a) {
-  return std::fabs(0.5 * b.length_mm * std::cos(a)) + std::fabs(0.5 * b.width_mm * std::sin(a));
+  return std::fabs(0.5 * b.size_x_mm * std::cos(a)) + std::fabs(0.5 * b.size_y_mm * std::sin(a));
 }
 
 // Offset classes of PushToPose: fractions of the usable half face.
@@ -98,8 +98,8 @@ msg::PilotRequest makePilotRequest(msg::PilotRequest::Kind kind, std::uint32_t r
   return r;
 }
 
-float backGoalX(float box_length_mm, float standoff_mm) {
-  return -(0.5f * box_length_mm + static_cast<float>(pilot::defaultFootprint().front_mm) + standoff_mm);
+float backGoalX(float box_depth_mm, float standoff_mm) {
+  return -(0.5f * box_depth_mm + static_cast<float>(pilot::defaultFootprint().front_mm) + standoff_mm);
 }
 
 Pilot::Pilot(const PilotTuning& tuning) : tune_(tuning), fp_(pilot::defaultFootprint()) {
@@ -420,8 +420,9 @@ void Pilot::decide(std::uint64_t now) {
   }
   avg_n_ = 0;
   avg_x_ = avg_y_ = avg_c_ = avg_s_ = 0.0;
-  box_.length_mm = model_.length_mm;
-  box_.width_mm = model_.width_mm;
+  // TargetModel: length along the box's own y (the length-wise lines), width along its x.
+  box_.size_x_mm = model_.width_mm;
+  box_.size_y_mm = model_.length_mm;
   have_box_ = true;
   // The box as a landmark: while we have not pushed it, it stands still, so
   // its apparent motion in the odometry frame is odometry drift.  Keep a
@@ -464,7 +465,7 @@ bool Pilot::approachStep(const GotoParams& gp, std::uint64_t now) {
 
 void Pilot::decideGoto(std::uint64_t now) {
   Vec2 goal(req_.goal_x_mm, req_.goal_y_mm);
-  if (std::isnan(req_.goal_x_mm)) goal = Vec2(backGoalX(static_cast<float>(box_.length_mm),
+  if (std::isnan(req_.goal_x_mm)) goal = Vec2(backGoalX(static_cast<float>(box_.size_x_mm),
                                                         static_cast<float>(tune_.standoff_mm)), 0.0);
   // The robot's origin cannot stand closer to the outline than its half width.
   if (pilot::outlineDistance(box_, pilot::fromObject(box_, goal)) < fp_.half_width_mm) {

@@ -45,8 +45,9 @@ constexpr std::uint8_t kDefaultMaxRetries = 3;
 msg::PilotRequest makePilotRequest(msg::PilotRequest::Kind kind, std::uint32_t request_id);
 
 // The approach goal of "the back of the box" for the default footprint:
-// object-centric x (mm), chest standoff_mm behind the back face.
-float backGoalX(float box_length_mm, float standoff_mm);
+// object-centric x (mm), chest standoff_mm behind the back face; box_depth_mm
+// is the box's extent along its own x (the TargetModel's width_mm).
+float backGoalX(float box_depth_mm, float standoff_mm);
 
 struct PilotTuning {
   double arrive_mm = 15.0;             // goto: position tolerance (mm)

@@ -38,7 +38,7 @@ void footprintCorners(const Pose& r, const Footprint& fp, Vec2 out[4]) {
 }
 
 void boxCorners(const Box& b, Vec2 out[4]) {
-  const double hx = 0.5 * b.length_mm, hy = 0.5 * b.width_mm;
+  const double hx = 0.5 * b.size_x_mm, hy = 0.5 * b.size_y_mm;
   const Vec2 local[4] = {{hx, hy}, {-hx, hy}, {-hx, -hy}, {hx, -hy}};
   for (int i = 0; i < 4; ++i) out[i] = add(xy(b.pose), rotate(local[i], b.pose.theta));
 }
@@ -64,7 +64,7 @@ bool separated(const Vec2 a[4], const Vec2 b[4]) {
 double rayToBox(const Box& box, const Vec2& o, double heading) {
   const Vec2 lo = toObject(box, o);
   const Vec2 u = rotate({std::cos(heading), std::sin(heading)}, -box.pose.theta);
-  const double h[2] = {0.5 * box.length_mm, 0.5 * box.width_mm};
+  const double h[2] = {0.5 * box.size_x_mm, 0.5 * box.size_y_mm};
   const double p[2] = {lo.x(), lo.y()}, d[2] = {u.x(), u.y()};
   double t0 = 0.0, t1 = 1e30;
   for (int i = 0; i < 2; ++i) {
@@ -98,8 +98,8 @@ double fromObjectAngle(const Box& box, double object_angle) {
 
 double outlineDistance(const Box& box, const Vec2& p) {
   const Vec2 l = toObject(box, p);
-  const double qx = std::fabs(l.x()) - 0.5 * box.length_mm;
-  const double qy = std::fabs(l.y()) - 0.5 * box.width_mm;
+  const double qx = std::fabs(l.x()) - 0.5 * box.size_x_mm;
+  const double qy = std::fabs(l.y()) - 0.5 * box.size_y_mm;
   const double ox = std::max(qx, 0.0), oy = std::max(qy, 0.0);
   const double outside = std::sqrt(ox * ox + oy * oy);
   return outside + std::min(std::max(qx, qy), 0.0);
@@ -114,7 +114,7 @@ Vec2 safeCirclePoint(const Box& box, double bearing, double safe_mm) {
   // Outline distance grows monotonically along a ray from the centre of a
   // convex outline: bisect for the radius at which it equals safe_mm.
   double lo = 0.0;
-  double hi = 0.5 * std::sqrt(box.length_mm * box.length_mm + box.width_mm * box.width_mm) +
+  double hi = 0.5 * std::sqrt(box.size_x_mm * box.size_x_mm + box.size_y_mm * box.size_y_mm) +
              safe_mm + 1.0;
   for (int i = 0; i < 40; ++i) {
     const double mid = 0.5 * (lo + hi);

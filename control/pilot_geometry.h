@@ -25,7 +25,8 @@ using Pose = Pose2D;            // a floor pose (mm, rad)
 // length along its own x, width along its own y.
 struct Box {
   Pose pose;              // world_from_object
-  double length_mm = 0.0, width_mm = 0.0;
+  double size_x_mm = 0.0;   // extent along its own x (front-back: the TargetModel width) (mm)
+  double size_y_mm = 0.0;   // extent along its own y (left-right: the TargetModel length) (mm)
 };
 
 // The robot's plan-view footprint relative to its egocentric origin, and the

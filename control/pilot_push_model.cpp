@@ -13,11 +13,11 @@ double clampd(double v, double lo, double hi) { return std::max(lo, std::min(hi,
 double faceAngle(int face) { return normalizeAngle(static_cast<double>(face) * kHalfPi); }
 
 double faceHalfLength(const Box& box, int face) {
-  return (face % 2 == 0 ? box.width_mm : box.length_mm) * 0.5;
+  return (face % 2 == 0 ? box.size_y_mm : box.size_x_mm) * 0.5;
 }
 
 double faceDepth(const Box& box, int face) {
-  return (face % 2 == 0 ? box.length_mm : box.width_mm) * 0.5;
+  return (face % 2 == 0 ? box.size_x_mm : box.size_y_mm) * 0.5;
 }
 
 Vec2 pushStart(const Box& box, const PushPrimitive& p, const Footprint& fp, double standoff_mm) {
@@ -42,7 +42,7 @@ PushResponse predictPush(const Box& box, const PushPrimitive& p, const Footprint
     const double b = (lo > 0.0) ? lo : hi;   // contact end nearest the centre line
     // Limit-surface ratio c = m_max / f_max: the mean distance of the support
     // area from its centre, for a uniform rectangle about 0.27 of its diagonal.
-    const double c = 0.27 * std::sqrt(box.length_mm * box.length_mm + box.width_mm * box.width_mm);
+    const double c = 0.27 * std::sqrt(box.size_x_mm * box.size_x_mm + box.size_y_mm * box.size_y_mm);
     const double c2 = c * c;
     const double d = c2 + a * a + b * b;
     ux = (c2 + a * a) / d;

@@ -14,8 +14,8 @@ namespace {
 TEST(PlanWorld, ExecutorOdometryErrorAndPushing) {
   WorldConfig c;
   c.box.pose = Pose(600.0, 0.0, 0.0);
-  c.box.length_mm = 300.0;
-  c.box.width_mm = 200.0;
+  c.box.size_x_mm = 300.0;
+  c.box.size_y_mm = 200.0;
   c.robot = Pose(0.0, 0.0, 0.0);
   c.odo_scale_error = 0.1;   // walks 10 % further than it believes
   c.odo_noise_mm_per_sqrt_mm = 0.0;
@@ -50,8 +50,8 @@ TEST(PlanWorld, ExecutorOdometryErrorAndPushing) {
 TEST(PlanWorld, OffCentrePushTurnsTheBoxClockwiseWhenPushedLeftOfCentre) {
   WorldConfig c;
   c.box.pose = Pose(400.0, 0.0, 0.0);
-  c.box.length_mm = 200.0;
-  c.box.width_mm = 400.0;      // a wide back face
+  c.box.size_x_mm = 200.0;
+  c.box.size_y_mm = 400.0;      // a wide back face
   c.robot = Pose(0.0, 150.0, 0.0);   // chest 150 mm left of the centre line
   c.odo_noise_mm_per_sqrt_mm = 0.0;
   c.odo_noise_rad_per_sqrt_mm = 0.0;
@@ -72,8 +72,8 @@ TEST(PlanWorld, OffCentrePushTurnsTheBoxClockwiseWhenPushedLeftOfCentre) {
 TEST(PlanWorld, ViewsAreInTheOdometryFrame) {
   WorldConfig c;
   c.box.pose = Pose(800.0, 0.0, 0.0);
-  c.box.length_mm = 300.0;
-  c.box.width_mm = 200.0;
+  c.box.size_x_mm = 300.0;
+  c.box.size_y_mm = 200.0;
   c.robot = Pose(0.0, 0.0, 0.0);
   c.odo_turn_error = 0.2;
   c.obs_sigma_mm = c.obs_sigma_per_m = c.obs_sigma_rad = 0.0;

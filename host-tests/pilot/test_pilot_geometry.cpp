@@ -17,8 +17,8 @@ constexpr double kPi = 3.14159265358979323846;
 Box makeBox(double x, double y, double th, double l, double w) {
   Box b;
   b.pose = Pose(x, y, th);
-  b.length_mm = l;
-  b.width_mm = w;
+  b.size_x_mm = l;
+  b.size_y_mm = w;
   return b;
 }
 
@@ -91,7 +91,7 @@ TEST(PilotGeometry, ApproachWalksAroundWithoutTouchingAndEndsAtTheGoal) {
   const Footprint fp = defaultFootprint();
   for (int k = 0; k < 16; ++k) {
     const Box b = makeBox(0.0, 0.0, 0.2 * k, 600.0 - 20.0 * k, 150.0);
-    const GotoParams p = params(Vec2(-(0.5 * b.length_mm + 180.0), 0.0));
+    const GotoParams p = params(Vec2(-(0.5 * b.size_x_mm + 180.0), 0.0));
     const Vec2 s = safeCirclePoint(b, b.pose.theta + 0.15 + 0.19 * k, 500.0);
     Pose r(s.x(), s.y(), 0.0);
     int n = 0;

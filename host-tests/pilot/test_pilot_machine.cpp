@@ -87,8 +87,8 @@ struct ExactWorld {
         m.x_mm = static_cast<float>(box.pose.x);
         m.y_mm = static_cast<float>(box.pose.y);
         m.orientation_rad = static_cast<float>(box.pose.theta);
-        m.length_mm = static_cast<float>(box.length_mm);
-        m.width_mm = static_cast<float>(box.width_mm);
+        m.length_mm = static_cast<float>(box.size_y_mm);   // TargetModel: length along the box's y
+        m.width_mm = static_cast<float>(box.size_x_mm);
         m.height_mm = 100.0f;
         p.onTarget(m);
       }
@@ -109,8 +109,8 @@ struct ExactWorld {
 ExactWorld frontOfBox() {
   ExactWorld w;
   w.box.pose = Pose(600.0, 100.0, 0.5);
-  w.box.length_mm = 400.0;
-  w.box.width_mm = 200.0;
+  w.box.size_x_mm = 200.0;
+  w.box.size_y_mm = 400.0;
   // In front of the box, facing it.
   const Vec2 p = w.box.pose.transform(Vec2(700.0, 100.0));
   w.robot = Pose(p.x(), p.y(), w.box.pose.theta + 3.14159);
@@ -129,7 +129,7 @@ TEST(PilotMachine, GotoBackOfBoxEndsWithOneSuccessAtTheGoal) {
   EXPECT_EQ(w.events[0].request_id, 7u);
   EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess);
   EXPECT_GT(p.cycles(), 5);   // it had to circle
-  const Vec2 g = w.box.pose.transform(Vec2(backGoalX(400.0f, 60.0f), 0.0));
+  const Vec2 g = w.box.pose.transform(Vec2(backGoalX(200.0f, 60.0f), 0.0));
   EXPECT_LT(std::hypot(w.robot.x - g.x(), w.robot.y - g.y()), 15.0);
   EXPECT_LT(std::fabs(angleDiff(w.box.pose.theta, w.robot.theta)), 0.05);   // facing the box
   EXPECT_EQ(w.run(p, 5.0), 0);   // nothing more

@@ -39,8 +39,8 @@ msg::GroundTruth truth(const PlanWorld& w, std::uint64_t now, double height) {
   g.box_x_mm = static_cast<float>(w.trueBox().pose.x);
   g.box_y_mm = static_cast<float>(w.trueBox().pose.y);
   g.box_theta_rad = static_cast<float>(w.trueBox().pose.theta);
-  g.box_length_mm = static_cast<float>(w.trueBox().length_mm);
-  g.box_width_mm = static_cast<float>(w.trueBox().width_mm);
+  g.box_length_mm = static_cast<float>(w.trueBox().size_x_mm);
+  g.box_width_mm = static_cast<float>(w.trueBox().size_y_mm);
   g.box_height_mm = static_cast<float>(height);
   g.flags = msg::GroundTruth::kBoxVisible | (w.touching() ? msg::GroundTruth::kBoxTouched : 0u);
   return g;
@@ -66,8 +66,8 @@ bool runDemo(const std::string& out_dir, DemoResult* result, std::string* error)
   // and observation errors at the evaluation's typical levels.
   WorldConfig c;
   c.box.pose = Pose(800.0, 150.0, 2.9);
-  c.box.length_mm = 300.0;
-  c.box.width_mm = 200.0;
+  c.box.size_x_mm = 200.0;   // front to back
+  c.box.size_y_mm = 300.0;   // left to right (the length-wise lines)
   c.box_height_mm = 100.0;
   c.robot = Pose(0.0, 0.0, 0.15);
   c.odo_scale_error = 0.04;
@@ -83,7 +83,7 @@ bool runDemo(const std::string& out_dir, DemoResult* result, std::string* error)
 
   TrialResult track;
   track.box_start = w.trueBox();
-  track.goal = w.trueBox().pose * Pose(control::backGoalX(300.0f, 60.0f), 0.0, 0.0);
+  track.goal = w.trueBox().pose * Pose(control::backGoalX(200.0f, 60.0f), 0.0, 0.0);
   track.success = true;
   msg::PilotRequest go = control::makePilotRequest(msg::PilotRequest::kGotoTarget, 1);
   msg::PilotRequest push = control::makePilotRequest(msg::PilotRequest::kPushTarget, 2);
@@ -156,7 +156,7 @@ bool runDemo(const std::string& out_dir, DemoResult* result, std::string* error)
       std::snprintf(l2, sizeof l2, "purple: Pilot's box model  blue: true box  green: goal");
       char path[64];
       std::snprintf(path, sizeof path, "/frames/frame_%03d.png", frame++);
-      drawSnapshot(track, pilot.box().length_mm > 0.0 ? &model_world : nullptr, {l0, l1, l2}, out_dir + path, 480);
+      drawSnapshot(track, pilot.box().size_x_mm > 0.0 ? &model_world : nullptr, {l0, l1, l2}, out_dir + path, 480);
     }
     msg::PilotEvent e;
     while (pilot.popEvent(&e)) {
@@ -169,7 +169,7 @@ bool runDemo(const std::string& out_dir, DemoResult* result, std::string* error)
       logw.writeText(now, line);
       if (stage == 0) {
         const Pose& r = w.trueRobot();
-        const Pose g = w.trueBox().pose * Pose(control::backGoalX(300.0f, 60.0f), 0.0, 0.0);
+        const Pose g = w.trueBox().pose * Pose(control::backGoalX(200.0f, 60.0f), 0.0, 0.0);
         result->goto_ok = e.result == msg::PilotEvent::kSuccess;
         result->goto_error_mm = std::hypot(r.x - g.x, r.y - g.y);
         result->goto_error_deg = std::fabs(angleDiff(w.trueBox().pose.theta, r.theta)) * kDeg;
@@ -207,7 +207,7 @@ bool runDemo(const std::string& out_dir, DemoResult* result, std::string* error)
   char line[256];
   s += "hakobu demo: approach the back of a box and push it 40 cm forward\n";
   s += std::string("world: ") + kPlanWorldName + "\n";
-  s += "box: 300 x 200 x 100 mm, its front toward the robot; robot 80 cm away\n";
+  s += "box: 300 mm long (left-right) x 200 mm deep x 100 mm, its front toward the robot; robot 80 cm away\n";
   for (const std::string& e : events) s += "  " + e + "\n";
   std::snprintf(line, sizeof line, "approach: %s, %.0f mm and %.1f deg from the goal (true), %d contacts with the box\n",
                 result->goto_ok ? "reached" : "FAILED", result->goto_error_mm, result->goto_error_deg,

@@ -32,8 +32,9 @@ struct Rng {
 
 // Box, locomotion, observation and pushing parameters at realistic levels.
 void randomWorld(Rng& r, WorldConfig* w) {
-  w->box.length_mm = r.uni(200.0, 450.0);
-  w->box.width_mm = std::min(w->box.length_mm, r.uni(120.0, 260.0));
+  // Length (left-right, the length-wise lines) along the box's y, depth along x.
+  w->box.size_y_mm = r.uni(200.0, 450.0);
+  w->box.size_x_mm = std::min(w->box.size_y_mm, r.uni(120.0, 260.0));
   w->box.pose = Pose(r.uni(-200.0, 200.0), r.uni(-200.0, 200.0), r.uni(-kPi, kPi));
   w->box_height_mm = 100.0;
   w->odo_scale_error = r.gauss(0.05);

@@ -129,7 +129,7 @@ void PlanWorld::resolveContact(const Pose& before) {
   const Footprint fp = control::pilot::defaultFootprint();
   chest_contact_ = false;
   const double c = 0.27 * cfg_.push_c_scale *
-                   std::sqrt(box_.length_mm * box_.length_mm + box_.width_mm * box_.width_mm);
+                   std::sqrt(box_.size_x_mm * box_.size_x_mm + box_.size_y_mm * box_.size_y_mm);
   std::normal_distribution<double> n01(0.0, 1.0);
   for (int iter = 0; iter < 6; ++iter) {
     const Vec2 u(std::cos(robot_.theta), std::sin(robot_.theta));
@@ -146,13 +146,13 @@ void PlanWorld::resolveContact(const Pose& before) {
       const double y = -fp.half_width_mm + 2.0 * fp.half_width_mm * k / 12.0;
       const Vec2 p = Vec2(robot_.x, robot_.y) + fp.front_mm * u + y * left;
       const Vec2 l = box_.pose.inverseTransform(p);
-      if (std::fabs(l.x()) >= 0.5 * box_.length_mm || std::fabs(l.y()) >= 0.5 * box_.width_mm) continue;
+      if (std::fabs(l.x()) >= 0.5 * box_.size_x_mm || std::fabs(l.y()) >= 0.5 * box_.size_y_mm) continue;
       // Depth: how far back along -u until the point leaves the box.
-      double lo = 0.0, hi = box_.length_mm + box_.width_mm;
+      double lo = 0.0, hi = box_.size_x_mm + box_.size_y_mm;
       for (int b = 0; b < 30; ++b) {
         const double mid = 0.5 * (lo + hi);
         const Vec2 q = box_.pose.inverseTransform(p - mid * u);
-        if (std::fabs(q.x()) < 0.5 * box_.length_mm && std::fabs(q.y()) < 0.5 * box_.width_mm) lo = mid;
+        if (std::fabs(q.x()) < 0.5 * box_.size_x_mm && std::fabs(q.y()) < 0.5 * box_.size_y_mm) lo = mid;
         else hi = mid;
       }
       ++inside;
@@ -231,8 +231,8 @@ void PlanWorld::maybeView(std::uint64_t now_us) {
   view_.x_mm = static_cast<float>(seen.x + sp * n01(rng_));
   view_.y_mm = static_cast<float>(seen.y + sp * n01(rng_));
   view_.orientation_rad = static_cast<float>(normalizeAngle(seen.theta + cfg_.obs_sigma_rad * close * n01(rng_)));
-  view_.length_mm = static_cast<float>(box_.length_mm + cfg_.obs_size_bias_mm);
-  view_.width_mm = static_cast<float>(box_.width_mm + cfg_.obs_size_bias_mm);
+  view_.length_mm = static_cast<float>(box_.size_y_mm + cfg_.obs_size_bias_mm);   // along the box's y
+  view_.width_mm = static_cast<float>(box_.size_x_mm + cfg_.obs_size_bias_mm);    // along its x
   view_.height_mm = static_cast<float>(cfg_.box_height_mm);
   view_.confidence = static_cast<float>(clampd(1.0 - dist / 3000.0, 0.1, 1.0));
   for (int i = 0; i < msg::TargetModel::kNumPoints; ++i) {

@@ -44,10 +44,10 @@ void drawRect(cv::Mat& img, const View& v, const Pose& p, double front, double r
 }
 
 void drawBox(cv::Mat& img, const View& v, const Box& b, const cv::Scalar& colour, int thickness) {
-  drawRect(img, v, b.pose, 0.5 * b.length_mm, 0.5 * b.length_mm, 0.5 * b.width_mm, colour, thickness);
+  drawRect(img, v, b.pose, 0.5 * b.size_x_mm, 0.5 * b.size_x_mm, 0.5 * b.size_y_mm, colour, thickness);
   // A tick on the front face (object-centric +x).
-  const Vec2 f0 = b.pose.transform(Vec2(0.5 * b.length_mm, 0.0));
-  const Vec2 f1 = b.pose.transform(Vec2(0.5 * b.length_mm + 40.0, 0.0));
+  const Vec2 f0 = b.pose.transform(Vec2(0.5 * b.size_x_mm, 0.0));
+  const Vec2 f1 = b.pose.transform(Vec2(0.5 * b.size_x_mm + 40.0, 0.0));
   cv::line(img, v.px(f0.x(), f0.y()), v.px(f1.x(), f1.y()), colour, thickness, cv::LINE_AA);
 }
 
@@ -64,8 +64,8 @@ void drawTrialInto(cv::Mat& img, const TrialResult& t, const std::string& title)
     xmin = std::min(xmin, x - r); xmax = std::max(xmax, x + r);
     ymin = std::min(ymin, y - r); ymax = std::max(ymax, y + r);
   };
-  grow(t.box_start.pose.x, t.box_start.pose.y, 0.6 * (t.box_start.length_mm + t.box_start.width_mm));
-  grow(t.box_end.pose.x, t.box_end.pose.y, 0.6 * (t.box_end.length_mm + t.box_end.width_mm));
+  grow(t.box_start.pose.x, t.box_start.pose.y, 0.6 * (t.box_start.size_x_mm + t.box_start.size_y_mm));
+  grow(t.box_end.pose.x, t.box_end.pose.y, 0.6 * (t.box_end.size_x_mm + t.box_end.size_y_mm));
   grow(t.goal.x, t.goal.y, 150.0);
   for (const Sample& s : t.path) grow(s.robot.x, s.robot.y, 200.0);
   View v;
@@ -171,8 +171,8 @@ bool drawSnapshot(const TrialResult& partial, const Box* model_world, const std:
       xmin = std::min(xmin, x - r); xmax = std::max(xmax, x + r);
       ymin = std::min(ymin, y - r); ymax = std::max(ymax, y + r);
     };
-    grow(partial.box_start.pose.x, partial.box_start.pose.y, 0.6 * (partial.box_start.length_mm + partial.box_start.width_mm));
-    grow(partial.box_end.pose.x, partial.box_end.pose.y, 0.6 * (partial.box_end.length_mm + partial.box_end.width_mm));
+    grow(partial.box_start.pose.x, partial.box_start.pose.y, 0.6 * (partial.box_start.size_x_mm + partial.box_start.size_y_mm));
+    grow(partial.box_end.pose.x, partial.box_end.pose.y, 0.6 * (partial.box_end.size_x_mm + partial.box_end.size_y_mm));
     grow(partial.goal.x, partial.goal.y, 150.0);
     for (const Sample& s : partial.path) grow(s.robot.x, s.robot.y, 200.0);
     View v;
