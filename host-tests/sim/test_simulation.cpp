@@ -92,7 +92,7 @@ TEST(Simulation, DeliversFramesWithTheRobotsTiming) {
     if (log::decode(rec, &f)) ++sensors;
   }
   EXPECT_EQ(truths, 59);
-  EXPECT_EQ(sensors, 0);   // nobody observes the sensor port in this run: nothing is sent
+  EXPECT_EQ(sensors, 62);   // logged even though nobody observes them in this run
 }
 
 TEST(Simulation, ScriptedDriveMovesTheBodyWithFittedError) {

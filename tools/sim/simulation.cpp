@@ -22,11 +22,11 @@ class Simulation::RecordingRuntime : public host::Runtime {
  public:
   explicit RecordingRuntime(Simulation& s) : sim_(s) {}
   bool publish(hal::Port& from, const void* data, std::size_t size) override {
-    if (sim_.writer_) {
+    // The robot comm's own output is logged where it is made (whether or
+    // not anyone observes it).
+    if (sim_.writer_ && &from.owner() != &sim_.comm_) {
       std::uint16_t id = log::recordIdOf(from.type());
-      bool is_frame = id == msg::RecordId<msg::CameraFrame>::kValue;
-      if (id != 0 && (!is_frame || sim_.log_this_frame_))
-        sim_.writer_->writeRecord(id, sim_.loop_->nowUs(), data, static_cast<std::uint32_t>(size));
+      if (id != 0) sim_.writer_->writeRecord(id, sim_.loop_->nowUs(), data, static_cast<std::uint32_t>(size));
     }
     return host::Runtime::publish(from, data, size);
   }
@@ -224,6 +224,7 @@ void Simulation::sensorFrame(std::uint64_t) {
   f.accel_mm_s2[2] = static_cast<std::int32_t>(std::lround(-9810.0 * std::cos(pitch)));
   sample_count_ = 0;
   ++stats_.sensor_frames;
+  if (writer_) writer_->write(loop_->nowUs(), f);
   comm_.sendSensor(f);
 }
 
@@ -255,9 +256,9 @@ void Simulation::cameraFrame(std::uint64_t now_us) {
   }
   stats_.render_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   ++stats_.camera_frames;
-  log_this_frame_ = options_.log_frames_every <= 1 || n % static_cast<std::uint32_t>(options_.log_frames_every) == 0;
+  if (writer_ && (options_.log_frames_every <= 1 || n % static_cast<std::uint32_t>(options_.log_frames_every) == 0))
+    writer_->write(now_us, *frame_);
   comm_.sendCamera(*frame_);
-  log_this_frame_ = true;
 }
 
 void Simulation::applyFault(const Fault& f) {

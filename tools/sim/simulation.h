@@ -160,7 +160,6 @@ class Simulation {
   std::uint64_t rng_;
   std::uint32_t last_request_id_ = 0;
   bool request_sent_ = false, started_ = false, finished_ = false;
-  bool log_this_frame_ = true;
   double occluded_until_s_ = -1;
   SimStats stats_;
 };

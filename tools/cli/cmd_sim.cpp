@@ -1,0 +1,150 @@
+// hakobu sim: run a scenario in the MuJoCo simulator, closed loop through
+// the hakobu objects, optionally logging everything.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include "firmware/console/ConsoleObject.h"
+#include "firmware/locomotion/LocomotionObject.h"
+#include "hal/host/tcp_console.h"
+#include "tools/cli/command.h"
+#include "tools/sim/simulation.h"
+
+namespace {
+
+using namespace hakobu;
+
+void usage() {
+  std::printf(
+      "usage: hakobu sim --scenario NAME|FILE [--log OUT.hlog] [--headless] [--realtime]\n"
+      "                  [--console 127.0.0.1:PORT] [--seed S] [--duration S] [--no-render]\n"
+      "                  [--log-frames-every N] [--walkcal DIR] [--list]\n\n"
+      "Runs a scenario (tools/sim/scenarios/NAME.json, or a JSON file) in the MuJoCo world:\n"
+      "the simulated OVirtualRobotComm delivers camera frames every 33.4 ms and sensor frames\n"
+      "every 32 ms and plays the locomotion object's effector commands every 8 ms, all wired\n"
+      "by MS/OPEN-R/MW/CONF/CONNECT.CFG.  Kinematic mode: the body follows the executed walk\n"
+      "through a response fitted to the real walkcal measurements.  The scenario's request is\n"
+      "sent as a PilotRequest at 0.5 s (or type it in the console with --console).\n\n"
+      "  --log OUT       write camera, sensor, effector, odometry, every message and the\n"
+      "                  ground truth to OUT (hakobu log format; replay with hakobu replay)\n"
+      "  --headless      no window (the default; this build has no window)\n"
+      "  --realtime      pace to the wall clock (default: as fast as possible)\n"
+      "  --no-render     no camera frames (physics and timing only)\n"
+      "  --seed S        noise seed (default 1): same seed, same run, same log\n"
+      "  --duration S    simulated seconds (default: the scenario's)\n");
+}
+
+}  // namespace
+
+static int runSim(int argc, char** argv) {
+  if (cli::wantsHelp(argc, argv)) {
+    usage();
+    return 0;
+  }
+  std::string scenario_name, console_spec;
+  sim::SimOptions o;
+  double duration = -1;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto value = [&](const char* what) -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "hakobu sim: %s needs a value\n", what);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--scenario") scenario_name = value("--scenario");
+    else if (a == "--log") o.log_path = value("--log");
+    else if (a == "--headless") {}
+    else if (a == "--realtime") o.realtime = true;
+    else if (a == "--no-render") o.render = false;
+    else if (a == "--console") console_spec = value("--console");
+    else if (a == "--seed") o.seed = std::strtoull(value("--seed").c_str(), nullptr, 10);
+    else if (a == "--duration") duration = std::atof(value("--duration").c_str());
+    else if (a == "--log-frames-every") o.log_frames_every = std::atoi(value("--log-frames-every").c_str());
+    else if (a == "--walkcal") o.walkcal_dir = value("--walkcal");
+    else if (a == "--list") {
+      for (const auto& n : sim::scenarioNames()) {
+        sim::Scenario s = sim::loadScenario(n);
+        std::printf("%-14s %s\n", n.c_str(), s.description.c_str());
+      }
+      return 0;
+    } else {
+      std::fprintf(stderr, "hakobu sim: unknown argument '%s' (try --help)\n", a.c_str());
+      return 2;
+    }
+  }
+  if (scenario_name.empty()) {
+    std::fprintf(stderr, "hakobu sim: --scenario NAME|FILE is required (try --list)\n");
+    return 2;
+  }
+  try {
+    sim::Scenario scenario = sim::loadScenario(scenario_name);
+    if (duration > 0) scenario.duration_s = duration;
+    o.scripted_console = console_spec.empty();
+    sim::Simulation s(scenario, o);
+    locomotion::LocomotionObject loco;
+    if (s.walkFit().samples > 0) loco.setCalibration(s.walkFit().calibration, true);
+    s.add(loco);
+    std::unique_ptr<console::ConsoleObject> console_obj;
+    std::unique_ptr<host::TcpConsole> tcp;
+    if (!console_spec.empty()) {
+      console_obj.reset(new console::ConsoleObject());
+      s.add(*console_obj);
+      tcp.reset(new host::TcpConsole(console_obj->sessions()));
+      std::string err;
+      if (!tcp->listen(console_spec, &err)) {
+        std::fprintf(stderr, "hakobu sim: --console %s: %s\n", console_spec.c_str(), err.c_str());
+        return 1;
+      }
+      std::printf("console on %s (port %u)\n", console_spec.c_str(), tcp->port());
+    }
+    bool walk_scripted = !scenario.drive.empty();
+    if (!walk_scripted) s.setWalkSource([&loco] { return loco.walk().executed(); });
+    s.wire(std::string(HAKOBU_SOURCE_DIR) + "/MS/OPEN-R/MW/CONF/CONNECT.CFG");
+    s.start();
+    auto wall0 = std::chrono::steady_clock::now();
+    bool requested = false;
+    while (s.timeS() < scenario.duration_s) {
+      s.advance(0.1);
+      if (tcp) tcp->poll(0);
+      if (!requested && scenario.has_request && s.timeS() >= 0.5 && s.console()) {
+        requested = true;
+        if (!s.sendRequest(scenario.request)) std::fprintf(stderr, "hakobu sim: nobody took the request (no Cognition object in this build)\n");
+      }
+      if (requested && s.requestDone()) break;
+    }
+    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    s.finish();
+    const sim::SimStats& st = s.stats();
+    msg::GroundTruth g = s.truth();
+    std::printf("scenario %s: %.1f s simulated in %.2f s wall (%.1fx real time)\n", scenario.name.c_str(),
+                s.timeS(), wall, s.timeS() / std::max(wall, 1e-9));
+    std::printf("frames: %llu motion, %llu sensor, %llu camera rendered, %llu dropped by faults\n",
+                static_cast<unsigned long long>(st.motion_frames), static_cast<unsigned long long>(st.sensor_frames),
+                static_cast<unsigned long long>(st.camera_frames), static_cast<unsigned long long>(st.camera_dropped));
+    std::printf("robot  at x %.0f y %.0f mm, heading %.1f deg (true)\n", g.robot_x_mm, g.robot_y_mm,
+                g.robot_theta_rad * 180 / M_PI);
+    std::printf("box    at x %.0f y %.0f mm, heading %.1f deg (true; started at %.0f %.0f %.1f)\n", g.box_x_mm,
+                g.box_y_mm, g.box_theta_rad * 180 / M_PI, scenario.world.box.x_mm, scenario.world.box.y_mm,
+                scenario.world.box.theta_rad * 180 / M_PI);
+    std::printf("contact with the box in %llu of %llu motion frames\n",
+                static_cast<unsigned long long>(st.contact_frames), static_cast<unsigned long long>(st.motion_frames));
+    std::printf("walk response: %s (%zu samples)\n", s.walkFit().source.c_str(), s.walkFit().samples);
+    if (s.console()) {
+      for (const auto& e : s.console()->events())
+        std::printf("event: request %u result %u reason %u: %s\n", e.request_id, e.result, e.reason, e.text);
+      if (scenario.has_request && !s.requestDone()) std::printf("the request did not end within %.0f s\n", scenario.duration_s);
+    }
+    if (!o.log_path.empty()) std::printf("log: %s\n", o.log_path.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hakobu sim: %s\n", e.what());
+    return 1;
+  }
+}
+
+HAKOBU_COMMAND(sim, "run a scenario in the MuJoCo simulator (closed loop, logged)", runSim);
