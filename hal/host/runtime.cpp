@@ -15,10 +15,38 @@ Runtime::~Runtime() {
   }
 }
 
-bool Runtime::add(hal::Object& object) {
+bool Runtime::add(hal::Object& object, const char* binary) {
   if (state_ != State::kCreated || find(object.name())) return false;
   objects_.push_back(&object);
+  binaries_.push_back(binary ? binary : "");
   return true;
+}
+
+bool Runtime::checkObjectCfg(const config::ObjectCfg& cfg, const WireOptions& options, config::Errors* errors,
+                             WireResult* result) const {
+  const std::size_t before = errors->total();
+  std::vector<bool> listed(objects_.size(), false);
+  for (std::size_t i = 0; i < cfg.count; ++i) {
+    const config::ObjectEntry& e = cfg.objects[i];
+    bool found = false;
+    for (std::size_t k = 0; k < objects_.size(); ++k)
+      if (binaries_[k] == e.base) {
+        listed[k] = true;
+        found = true;
+      }
+    if (found) continue;
+    if (options.skip_absent_objects) {
+      if (result)
+        result->skipped.push_back(std::string(cfg.file) + ":" + std::to_string(e.line) + ": skipped: no object from " +
+                                  e.base + ".BIN in this runtime");
+    } else {
+      errors->add(cfg.file, e.line, "no object in this runtime comes from %s", e.path);
+    }
+  }
+  for (std::size_t k = 0; k < objects_.size(); ++k)
+    if (!binaries_[k].empty() && !listed[k])
+      errors->add(cfg.file, 0, "%s (%s.BIN) is not listed", objects_[k]->name(), binaries_[k].c_str());
+  return errors->total() == before;
 }
 
 hal::Object* Runtime::find(const char* name) const {

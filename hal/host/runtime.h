@@ -3,9 +3,11 @@
 // CONNECT.CFG.
 //
 //   host::Runtime rt;
-//   rt.add(vision); rt.add(cognition); rt.add(locomotion); rt.add(robot_comm);
+//   rt.add(vision, "VISION"); rt.add(cognition, "COGNIT"); rt.add(locomotion, "LOCOMO");
+//   rt.add(robot_comm);                      // system object: not in OBJECT.CFG
 //   config::Errors errors;
 //   if (!rt.wireFile("MS/OPEN-R/MW/CONF/CONNECT.CFG", {}, &errors)) ... // FILE:LINE: why
+//   (config::loadObjectCfg + rt.checkObjectCfg check OBJECT.CFG the same way)
 //   host::SimLoop loop(rt);          // or host::RealTimeLoop
 //   rt.init(loop.clock()); rt.start();
 //   loop.runUntil(10'000'000);
@@ -32,6 +34,7 @@
 
 #include "hal/config/connect_cfg.h"
 #include "hal/config/errors.h"
+#include "hal/config/object_cfg.h"
 #include "hal/host/queue.h"
 #include "hal/object.h"
 
@@ -72,7 +75,10 @@ class Runtime : public hal::Transport {
   Runtime& operator=(const Runtime&) = delete;
 
   // Registers an object (not owned) before init(); false if its name is taken.
-  bool add(hal::Object& object);
+  // `binary` is the base name of its OBJECT.CFG entry ("VISION" for
+  // /MS/OPEN-R/MW/OBJS/VISION.BIN); nullptr for system objects such as
+  // OVirtualRobotComm, which OBJECT.CFG does not list.
+  bool add(hal::Object& object, const char* binary = nullptr);
   hal::Object* find(const char* name) const;
   std::size_t numObjects() const { return objects_.size(); }
 
@@ -87,6 +93,11 @@ class Runtime : public hal::Transport {
                 WireResult* result = nullptr);
   bool wireText(const char* text, std::size_t size, const char* file_name, const WireOptions& options,
                 config::Errors* errors, WireResult* result = nullptr);
+  // Checks OBJECT.CFG against the objects added with a binary name: each
+  // entry must name one of them (unless options.skip_absent_objects), and
+  // each of them must be listed.  Errors are FILE:LINE: message.
+  bool checkObjectCfg(const config::ObjectCfg& cfg, const WireOptions& options, config::Errors* errors,
+                      WireResult* result = nullptr) const;
   // Connects two ports in code; false (reason in *error) on a type mismatch,
   // a duplicate, or after start().
   bool connect(hal::SubjectBase& subject, hal::ObserverBase& observer, std::string* error,
@@ -133,6 +144,7 @@ class Runtime : public hal::Transport {
 
   State state_ = State::kCreated;
   std::vector<hal::Object*> objects_;
+  std::vector<std::string> binaries_;   // per object, "" when none
   std::vector<ConnectionInfo> connections_;
   std::vector<std::unique_ptr<ObserverQueue>> queues_;
   std::unordered_map<const hal::Port*, std::vector<Route>> routes_;          // by subject

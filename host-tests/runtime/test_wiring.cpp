@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 
 #include "hal/host/runtime.h"
@@ -186,4 +187,42 @@ TEST(Wiring, PortsAreUnboundWhenTheRuntimeGoes) {
   }
   EXPECT_FALSE(producer.cmd.connected());
   EXPECT_FALSE(producer.sendCmd(1));
+}
+
+TEST(ObjectCfgCheck, EntriesAndObjectsMustMatch) {
+  test::Producer producer;
+  test::Consumer consumer;
+  test::Monitor monitor;
+  host::Runtime rt;
+  rt.add(producer, "PRODUCER");
+  rt.add(consumer, "CONSUMER");
+  rt.add(monitor);   // a system object: not in OBJECT.CFG
+  auto cfg = std::make_unique<config::ObjectCfg>();
+  config::Errors errors;
+  std::string text = "/MS/OPEN-R/MW/OBJS/PRODUCER.BIN\n/MS/OPEN-R/MW/OBJS/CONSUMER.BIN\n";
+  ASSERT_TRUE(config::parseObjectCfg(text.data(), text.size(), "OBJECT.CFG", cfg.get(), &errors));
+  EXPECT_TRUE(rt.checkObjectCfg(*cfg, {}, &errors));
+
+  text = "/MS/OPEN-R/MW/OBJS/PRODUCER.BIN\n/MS/OPEN-R/MW/OBJS/OTHER.BIN\n";
+  ASSERT_TRUE(config::parseObjectCfg(text.data(), text.size(), "OBJECT.CFG", cfg.get(), &errors));
+  EXPECT_FALSE(rt.checkObjectCfg(*cfg, {}, &errors));
+  char buf[512];
+  ASSERT_EQ(errors.total(), 2u);
+  EXPECT_STREQ(errors.format(0, buf, sizeof buf), "OBJECT.CFG:2: no object in this runtime comes from /MS/OPEN-R/MW/OBJS/OTHER.BIN");
+  EXPECT_STREQ(errors.format(1, buf, sizeof buf), "OBJECT.CFG:0: Consumer (CONSUMER.BIN) is not listed");
+
+  // The stick's file, for a runtime holding only Vision's stand-in: the
+  // other three entries are skipped and reported.
+  host::Runtime subset;
+  test::Producer vision_standin;
+  subset.add(vision_standin, "VISION");
+  errors.clear();
+  ASSERT_TRUE(config::loadObjectCfg(HAKOBU_SOURCE_DIR "/MS/OPEN-R/MW/CONF/OBJECT.CFG", cfg.get(), &errors));
+  host::WireOptions skip;
+  skip.skip_absent_objects = true;
+  host::WireResult result;
+  EXPECT_TRUE(subset.checkObjectCfg(*cfg, skip, &errors, &result));
+  ASSERT_EQ(result.skipped.size(), 3u);
+  EXPECT_NE(result.skipped[0].find("OBJECT.CFG:2: skipped: no object from COGNIT.BIN"), std::string::npos)
+      << result.skipped[0];
 }
