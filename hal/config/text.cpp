@@ -102,22 +102,22 @@ FileText::FileText(const char* path, Errors* errors) {
     errors->add(path, 0, "cannot open: %s", std::strerror(errno));
     return;
   }
-  data_ = static_cast<char*>(std::malloc(kMaxBytes + 1));
-  if (!data_) {
-    errors->add(path, 0, "out of memory");
-    std::fclose(f);
-    return;
-  }
-  size_ = std::fread(data_, 1, kMaxBytes + 1, f);
-  bool read_error = std::ferror(f) != 0;
-  std::fclose(f);
-  if (read_error) {
-    errors->add(path, 0, "read error");
-  } else if (size_ > kMaxBytes) {
+  long length = -1;
+  if (std::fseek(f, 0, SEEK_END) == 0) length = std::ftell(f);
+  if (length < 0 || std::fseek(f, 0, SEEK_SET) != 0) {
+    errors->add(path, 0, "cannot read: not a regular file");
+  } else if (static_cast<unsigned long>(length) > kMaxBytes) {
     errors->add(path, 0, "file larger than %u bytes", static_cast<unsigned>(kMaxBytes));
+  } else if (!(data_ = static_cast<char*>(std::malloc(static_cast<std::size_t>(length) + 1)))) {
+    errors->add(path, 0, "out of memory");
   } else {
-    ok_ = true;
+    size_ = std::fread(data_, 1, static_cast<std::size_t>(length), f);
+    if (std::ferror(f) || size_ != static_cast<std::size_t>(length))
+      errors->add(path, 0, "read error");
+    else
+      ok_ = true;
   }
+  std::fclose(f);
 }
 
 FileText::~FileText() { std::free(data_); }

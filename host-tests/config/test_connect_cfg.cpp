@@ -148,3 +148,12 @@ TEST(ConnectCfg, AnyBytesAreSafe) {
     }
   }
 }
+
+TEST(ConnectCfg, ADirectoryIsReportedNotParsed) {
+  auto cfg = std::make_unique<ConnectCfg>();
+  Errors errors;
+  EXPECT_FALSE(loadConnectCfg(HAKOBU_SOURCE_DIR "/MS", cfg.get(), &errors));
+  ASSERT_EQ(errors.total(), 1u);
+  EXPECT_EQ(errors[0].line, 0u);
+  EXPECT_EQ(cfg->count, 0u);
+}
