@@ -12,6 +12,7 @@
 #include "hal/host/tcp_console.h"
 #include "tools/cli/command.h"
 #include "tools/sim/simulation.h"
+#include "tools/sim/stack.h"
 
 namespace {
 
@@ -21,7 +22,8 @@ void usage() {
   std::printf(
       "usage: hakobu sim --scenario NAME|FILE [--log OUT.hlog] [--headless] [--realtime]\n"
       "                  [--console 127.0.0.1:PORT] [--seed S] [--duration S] [--no-render]\n"
-      "                  [--log-frames-every N] [--walkcal DIR] [--list]\n\n"
+      "                  [--log-frames-every N] [--walkcal DIR] [--tm FILE --col FILE]\n"
+      "                  [--target-spec FILE] [--list]\n\n"
       "Runs a scenario (tools/sim/scenarios/NAME.json, or a JSON file) in the MuJoCo world:\n"
       "the simulated OVirtualRobotComm delivers camera frames every 33.4 ms and sensor frames\n"
       "every 32 ms and plays the locomotion object's effector commands every 8 ms, all wired\n"
@@ -44,7 +46,7 @@ static int runSim(int argc, char** argv) {
     usage();
     return 0;
   }
-  std::string scenario_name, console_spec;
+  std::string scenario_name, console_spec, tm, col, spec_path;
   sim::SimOptions o;
   double duration = -1;
   for (int i = 1; i < argc; ++i) {
@@ -66,6 +68,9 @@ static int runSim(int argc, char** argv) {
     else if (a == "--duration") duration = std::atof(value("--duration").c_str());
     else if (a == "--log-frames-every") o.log_frames_every = std::atoi(value("--log-frames-every").c_str());
     else if (a == "--walkcal") o.walkcal_dir = value("--walkcal");
+    else if (a == "--tm") tm = value("--tm");
+    else if (a == "--col") col = value("--col");
+    else if (a == "--target-spec") spec_path = value("--target-spec");
     else if (a == "--list") {
       for (const auto& n : sim::scenarioNames()) {
         sim::Scenario s = sim::loadScenario(n);
@@ -86,9 +91,13 @@ static int runSim(int argc, char** argv) {
     if (duration > 0) scenario.duration_s = duration;
     o.scripted_console = console_spec.empty();
     sim::Simulation s(scenario, o);
-    locomotion::LocomotionObject loco;
-    if (s.walkFit().samples > 0) loco.setCalibration(s.walkFit().calibration, true);
-    s.add(loco);
+    sim::StackOptions so;
+    so.tm_path = tm;
+    so.col_path = col;
+    so.target_spec_json = scenario.target_spec_json;
+    so.target_spec_path = spec_path;
+    sim::Stack stack(so);
+    stack.addTo(s);
     std::unique_ptr<console::ConsoleObject> console_obj;
     std::unique_ptr<host::TcpConsole> tcp;
     if (!console_spec.empty()) {
@@ -102,8 +111,7 @@ static int runSim(int argc, char** argv) {
       }
       std::printf("console on %s (port %u)\n", console_spec.c_str(), tcp->port());
     }
-    bool walk_scripted = !scenario.drive.empty();
-    if (!walk_scripted) s.setWalkSource([&loco] { return loco.walk().executed(); });
+    if (!scenario.drive.empty()) s.setWalkSource(nullptr);   // the scenario's script moves the body
     s.wire(std::string(HAKOBU_SOURCE_DIR) + "/MS/OPEN-R/MW/CONF/CONNECT.CFG");
     s.start();
     auto wall0 = std::chrono::steady_clock::now();

@@ -1,0 +1,48 @@
+#include "tools/sim/stack.h"
+
+#include <stdexcept>
+#include <vector>
+
+#include "tools/sim/simulation.h"
+
+namespace hakobu::sim {
+
+std::string defaultTmPath() { return std::string(HAKOBU_SHARED_DATA) + "/ers7/7general.tm"; }
+std::string defaultColPath() { return std::string(HAKOBU_SHARED_DATA) + "/ers7/default.col"; }
+
+Stack::Stack(const StackOptions& o) {
+  const std::string tm = o.tm_path.empty() ? defaultTmPath() : o.tm_path;
+  const std::string col = o.col_path.empty() ? defaultColPath() : o.col_path;
+  vision::LoadError le;
+  if (!vision.loadColorTable(tm.c_str(), col.c_str(), le)) throw std::runtime_error(le.text);
+  vision::SpecError se;
+  if (!o.target_spec_path.empty()) {
+    if (!vision::loadTargetSpec(o.target_spec_path.c_str(), &spec, &se)) throw std::runtime_error(se.text);
+  } else {
+    const std::string& j = o.target_spec_json.empty()
+                               ? std::string("{\"height_mm\":90,\"front\":\"pink\",\"back\":\"blue\",\"side\":\"yellow\","
+                                             "\"tape_width_mm\":20,\"end_inset_mm\":10,\"edge_inset_mm\":5}")
+                               : o.target_spec_json;
+    if (!vision::parseTargetSpec(j.data(), j.size(), "<scenario target>", &spec, &se)) throw std::runtime_error(se.text);
+  }
+  // The colour roles: the spec's names against the table's class names.
+  vision::ColorTable names_table;
+  if (!names_table.load(tm.c_str(), col.c_str(), le)) throw std::runtime_error(le.text);
+  std::vector<const char*> names(static_cast<std::size_t>(names_table.numClasses()));
+  for (int i = 0; i < names_table.numClasses(); ++i) names[static_cast<std::size_t>(i)] = names_table.colorClass(i).name;
+  if (!vision::bindRoles(spec, names.data(), names.size(), col.c_str(), &roles, &se)) throw std::runtime_error(se.text);
+  cognition.setTarget(spec, roles);
+  cognition.setProjector(&projector);
+  cognition.setPilot(&pilot);
+}
+
+void Stack::addTo(Simulation& sim) {
+  sim.add(vision);
+  sim.add(cognition);
+  sim.add(locomotion);
+  if (sim.walkFit().samples > 0) locomotion.setCalibration(sim.walkFit().calibration, true);
+  locomotion::LocomotionObject* loco = &locomotion;
+  sim.setWalkSource([loco] { return loco->walk().executed(); });
+}
+
+}  // namespace hakobu::sim
