@@ -25,7 +25,7 @@ Vec2 unit(Vec2 v) {
   return n > 0 ? (1.0f / n) * v : Vec2{1, 0};
 }
 
-bool fuse(const PlaneSegment* segs, int n, const InferParams& prm, Line* out) {
+bool fuse(const PlaneLine* segs, int n, const InferParams& prm, Line* out) {
   int best = -1;
   float best_len = 0;
   for (int i = 0; i < n; ++i) {
@@ -33,7 +33,7 @@ bool fuse(const PlaneSegment* segs, int n, const InferParams& prm, Line* out) {
     if (l >= prm.min_line_mm && l > best_len) { best = i; best_len = l; }
   }
   if (best < 0) return false;
-  const PlaneSegment& s = segs[best];
+  const PlaneLine& s = segs[best];
   const Vec2 d = unit(s.b - s.a);
   const Vec2 o = s.a;
   End lo{s.a, s.valid_a, s.sigma_a_mm}, hi{s.b, s.valid_b, s.sigma_b_mm};
@@ -41,7 +41,7 @@ bool fuse(const PlaneSegment* segs, int n, const InferParams& prm, Line* out) {
   const float max_cross = std::sin(prm.collinear_angle_rad);
   for (int i = 0; i < n; ++i) {
     if (i == best) continue;
-    const PlaneSegment& q = segs[i];
+    const PlaneLine& q = segs[i];
     const float l = norm(q.b - q.a);
     if (l < prm.min_line_mm) continue;
     if (std::fabs(cross(d, unit(q.b - q.a))) > max_cross) continue;

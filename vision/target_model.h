@@ -31,7 +31,7 @@ inline Vec2 unitFromAngle(float a) { return {std::cos(a), std::sin(a)}; }
 inline Vec2 rot90(Vec2 a) { return {-a.y, a.x}; }   // +90 deg (counter-clockwise)
 
 // One projected line segment on the box-top plane (mm).
-struct PlaneSegment {
+struct PlaneLine {
   Vec2 a, b;              // ends (mm)
   bool valid_a = false;   // the real end of the tape was seen at a
   bool valid_b = false;
@@ -42,9 +42,9 @@ struct PlaneSegment {
 // What one camera frame showed of the box top, sorted by role.
 struct PlaneView {
   static constexpr std::size_t kMaxPerRole = 8;
-  PlaneSegment seg[kNumRoles][kMaxPerRole];
+  PlaneLine seg[kNumRoles][kMaxPerRole];
   std::uint8_t count[kNumRoles] = {};
-  bool add(LineRole role, const PlaneSegment& s) {
+  bool add(LineRole role, const PlaneLine& s) {
     auto r = static_cast<std::size_t>(role);
     if (r >= kNumRoles || count[r] >= kMaxPerRole) return false;
     seg[r][count[r]++] = s;

@@ -85,6 +85,7 @@ void CognitionObject::onOdometry(const msg::Odometry& m) {
   odo_[odo_next_] = m;
   odo_next_ = (odo_next_ + 1) % kOdoHistory;
   if (odo_count_ < kOdoHistory) ++odo_count_;
+  if (m.body_height_mm > 0) kinematic_aimer_.setBody(m.body_height_mm, m.body_pitch_rad, m.body_roll_rad);
   if (pilot_) {
     pilot_->onOdometry(m);
     pilot_->tick(m.timestamp_us);

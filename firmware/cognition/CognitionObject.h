@@ -27,6 +27,7 @@
 #include "hal/object.h"
 #include "vision/target_merge.h"
 #include "vision/target_project.h"
+#include "vision/target_aim.h"
 #include "vision/target_spec.h"
 #include "vision/target_view.h"
 
@@ -68,6 +69,8 @@ class CognitionObject : public hal::Object {
   // The box's spec and the colour roles (.col names matched by bindRoles).
   void setTarget(const vision::TargetSpec& spec, const vision::RoleTable& roles);
   void setProjector(const vision::LineProjector* p) { projector_ = p; }
+  // The head aimer for view planning; by default the head kinematics with
+  // the body pose from odometry.
   void setAimer(const vision::HeadAimer* a) { aimer_ = a; }
   void setPilot(PilotSeam* p) { pilot_ = p; }
   // View planning on/off (on by default); the Pilot owns the head while busy.
@@ -112,7 +115,8 @@ class CognitionObject : public hal::Object {
   vision::RoleTable roles_{};
   bool have_target_ = false;
   const vision::LineProjector* projector_ = nullptr;
-  const vision::HeadAimer* aimer_ = nullptr;
+  vision::KinematicAimer kinematic_aimer_;
+  const vision::HeadAimer* aimer_ = &kinematic_aimer_;
   PilotSeam* pilot_ = nullptr;
   vision::TargetTracker tracker_;
   vision::ViewPlanner planner_;

@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
       // along the viewing direction for the foreshortened plane.
       for (int r = 0; r < 3; ++r) {
         for (int s = 0; s < v.count[r]; ++s) {
-          PlaneSegment& g = v.seg[r][s];
+          PlaneLine& g = v.seg[r][s];
           for (Vec2* p : {&g.a, &g.b}) {
             const float d = norm(*p);
             const float sig = d / 200.0f;

@@ -72,7 +72,7 @@ inline PlaneView look(const TargetSpec& spec, const Box& box, const PanTiltHead&
       }
     }
     if (t0 < 0 || t1 - t0 < 10) continue;
-    PlaneSegment s;
+    PlaneLine s;
     s.a = A + (t0 / len) * (B - A);
     s.b = A + (t1 / len) * (B - A);
     s.valid_a = t0 == 0;

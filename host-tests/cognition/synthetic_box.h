@@ -14,7 +14,7 @@
 namespace hakobu::test {
 
 using vision::LineRole;
-using vision::PlaneSegment;
+using vision::PlaneLine;
 using vision::PlaneView;
 using vision::TargetSpec;
 using vision::Vec2;
@@ -104,7 +104,7 @@ inline PlaneView render(const TargetSpec& sp, const Box& box, const Sight& sight
     box.line(sp, static_cast<LineRole>(r), &a, &b);
     bool va = false, vb = false;
     if (!clip(w, &a, &b, &va, &vb)) continue;
-    PlaneSegment s;
+    PlaneLine s;
     s.a = box.toEgo(a);
     s.b = box.toEgo(b);
     if (noise_mm > 0 && rng) {

@@ -200,7 +200,7 @@ TEST(Inference, DropsAShortLineThatClaimsToBeComplete) {
   Box box;
   PlaneView v = test::render(spec, box, Sight::all(everything()).hide(LineRole::kSide));
   // Shrink the back line to 40 % and keep both ends "valid": impossible.
-  PlaneSegment& b = v.seg[1][0];
+  PlaneLine& b = v.seg[1][0];
   const Vec2 m = 0.5f * (b.a + b.b);
   b.a = m + 0.4f * (b.a - m);
   b.b = m + 0.4f * (b.b - m);
@@ -215,8 +215,8 @@ TEST(Inference, FusesALineBrokenByAnOccluder) {
   Box box;
   PlaneView v = test::render(spec, box, Sight::all(everything()));
   // Cut the front line in two where the side line crosses it.
-  PlaneSegment whole = v.seg[0][0];
-  PlaneSegment left = whole, right = whole;
+  PlaneLine whole = v.seg[0][0];
+  PlaneLine left = whole, right = whole;
   const Vec2 d = whole.b - whole.a;
   left.b = whole.a + 0.25f * d;
   left.valid_b = false;
