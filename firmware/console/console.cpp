@@ -210,6 +210,10 @@ void Console::say(int s, const char* fmt, ...) {
   if (n < 0) return;
   std::size_t len = static_cast<std::size_t>(n) < sizeof buf - 2 ? static_cast<std::size_t>(n)
                                                                  : sizeof buf - 3;
+  // Replies are printable ASCII: a byte the client sent (echoed in an error)
+  // could otherwise be a telnet IAC (0xff) or a terminal escape.
+  for (std::size_t i = 0; i < len; ++i)
+    if (static_cast<unsigned char>(buf[i]) < 0x20 || static_cast<unsigned char>(buf[i]) >= 0x7f) buf[i] = '?';
   buf[len++] = '\r';   // telnet's line end
   buf[len++] = '\n';
   out_->write(s, buf, len);
@@ -424,6 +428,13 @@ void Console::cmdGoto(int s, const Args& a) {
       return;
     }
     const float safe = params_[kSafeDistance].value;
+    const float len = target_.length_mm, wid = target_.width_mm;
+    if (!std::isfinite(len) || !std::isfinite(wid) || !(len > 0.0f) || !(wid > 0.0f) ||
+        len * 0.5f + safe > kMaxGoalMm || wid * 0.5f + safe > kMaxGoalMm) {
+      say(s, "error: goto %s: the box model's size (%g x %g mm) gives no usable goal; 'look' again or give X Y",
+          side, static_cast<double>(len), static_cast<double>(wid));
+      return;
+    }
     // Object-centric frame: +x out of the front face; the box is width deep
     // along x and length long along y.
     if (same(side, "front")) x = target_.width_mm * 0.5f + safe;

@@ -166,6 +166,20 @@ TEST_F(ConsoleTest, GotoSideUsesTheModelAndSafeDistance) {
   EXPECT_FLOAT_EQ(sink.sent[1].goal_y_mm, 200.0f + 150.0f);
 }
 
+// Regression (fuzz_console): a model with a NaN, infinite or absurd size
+// made `goto SIDE` send a NaN or far-away goal.
+TEST_F(ConsoleTest, GotoSideRefusesAModelWithoutAUsableSize) {
+  for (float bad : {std::nanf(""), INFINITY, -200.0f, 0.0f, 1e9f}) {
+    msg::TargetModel t = box();
+    t.width_mm = bad;
+    console.onTarget(t);
+    const auto l = run("goto front");
+    ASSERT_EQ(l.size(), 1u);
+    EXPECT_EQ(l[0].rfind("error: goto front: the box model's size", 0), 0u) << l[0];
+  }
+  EXPECT_TRUE(sink.sent.empty());
+}
+
 TEST_F(ConsoleTest, GotoXYThetaAndPushAndPushToFillTheirFields) {
   EXPECT_EQ(last("goto -300 50 90").rfind("ok: request 1 goto", 0), 0u);
   EXPECT_EQ(last("push 180 400").rfind("ok: request 2 push", 0), 0u);
@@ -336,6 +350,17 @@ TEST_F(ConsoleTest, LogStartStopGoesThroughTheRuntimesRecorder) {
   EXPECT_EQ(last("log start X.LOG").rfind("error: log: already recording", 0), 0u);
   EXPECT_EQ(last("log stop"), "ok: recording stopped");
   EXPECT_EQ(last("log stop"), "error: log: not recording");
+}
+
+// Regression (fuzz_console): bytes >= 0x80 a client typed came back in error
+// replies; 0xff would reach telnet as IAC.  Replies are printable ASCII.
+TEST_F(ConsoleTest, RepliesNeverEchoNonAsciiBytes) {
+  for (const char* line : {"log start\xc7X.LOG", "fly\xe9", "get \x80\x81", "set \xc3\xa9t\xc3\xa9 1"}) {
+    const auto l = run(line);
+    ASSERT_EQ(l.size(), 1u) << line;
+    EXPECT_EQ(l[0].rfind("error: ", 0), 0u) << l[0];
+    for (unsigned char ch : l[0]) EXPECT_TRUE(ch >= 0x20 && ch < 0x7f) << line;
+  }
 }
 
 TEST_F(ConsoleTest, QuitSaysByeAndHangsUp) {
