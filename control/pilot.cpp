@@ -123,6 +123,7 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
     finish(msg::PilotEvent::kAborted, msg::PilotEvent::kStopped, "superseded by a new request", 0.0,
            0.0, now_us);
   }
+  if (now_us < last_now_us_) now_us = last_now_us_;
   req_ = r;
   if (req_.safe_distance_mm == 0.0f) req_.safe_distance_mm = kDefaultSafeDistanceMm;
   if (req_.subtend_angle_rad == 0.0f) req_.subtend_angle_rad = kDefaultSubtendAngleRad;
@@ -133,6 +134,10 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   cycles_ = reacquire_attempts_ = strokes_ = stuck_ = approaches_ = 0;
   have_start_ = false;
   have_anchor_ = false;
+  contact_travel_mm_ = 0.0;
+  line_shift_mm_ = 0.0;
+  last_turn_ratio_ = 1.0;
+  stroke_count_for_shift_ = 0;
   pushing_ = false;
   stroke_ = Stroke{};
   push_adapt_ = pilot::PushAdaptation{};
@@ -320,6 +325,10 @@ void Pilot::finish(std::uint8_t result, std::uint8_t reason, const char* text, d
 // ---- the state machine ------------------------------------------------------
 
 void Pilot::tick(std::uint64_t now) {
+  // Hosts call with different clocks' samples (odometry, exposure times):
+  // never let time run backwards inside the state machine.
+  if (now < last_now_us_) now = last_now_us_;
+  last_now_us_ = now;
   if (!active_) return;
   if (req_.time_limit_s > 0.0f &&
       now - start_us_ > static_cast<std::uint64_t>(static_cast<double>(req_.time_limit_s) * 1e6)) {
@@ -501,6 +510,8 @@ void Pilot::observeStroke() {
   } else {
     push_adapt_.update(pred, obs, travel);
   }
+  contact_travel_mm_ += std::max(0.0, travel);
+  last_turn_ratio_ = std::fabs(pred.dtheta * travel) > 0.01 ? rel.theta / (pred.dtheta * travel) : 1.0;
   const double moved = std::hypot(rel.x, rel.y);
   if (travel >= 40.0 && moved < 0.15 * travel && std::fabs(rel.theta) < 0.03) ++stuck_;
   else if (travel >= 40.0) stuck_ = 0;
@@ -518,6 +529,24 @@ void Pilot::decidePush(std::uint64_t now) {
   const Pose now_w = world_from_odom_ * box_.pose;
   const double disp = have_start_ ? std::hypot(now_w.x - start_box_.pose.x, now_w.y - start_box_.pose.y) : 0.0;
   const double rot = have_start_ ? angleDiff(now_w.theta, start_box_.pose.theta) : 0.0;
+  // The pushing model's prior for this push, to budget the pusher's travel:
+  // a box that does not respond as planned must not be pushed for ever.
+  {
+    PushPrimitive prior;
+    const int f = static_cast<int>(std::lround(normalizeAngle(alpha) / 1.5707963267948966));
+    prior.face = (f % 4 + 4) % 4;
+    const Vec2 s0(req_.goal_x_mm, req_.goal_y_mm);
+    const double fa0 = pilot::faceAngle(prior.face);
+    prior.offset_mm = std::isnan(req_.goal_x_mm) ? 0.0 : -std::sin(fa0) * s0.x() + std::cos(fa0) * s0.y();
+    const PushResponse pr = pilot::predictPush(box_, prior, fp_);
+    double expect = D;
+    if (R != 0.0f) expect += std::fabs(R) / std::max(std::fabs(pr.dtheta), 5e-4);
+    if (contact_travel_mm_ > 2.5 * expect + 200.0) {
+      finish(msg::PilotEvent::kFailure, msg::PilotEvent::kRetriesExhausted,
+             R != 0.0f ? "box does not turn as planned" : "box does not move as planned", 0.0, 0.0, now);
+      return;
+    }
+  }
   const double tol_t = std::max(5.0, 0.03 * D);
   const bool done_t = D <= 0.0 || disp >= D - tol_t;
   const bool done_r = R == 0.0f || (R > 0.0f ? rot >= R - 0.035 : rot <= R + 0.035);
@@ -533,6 +562,21 @@ void Pilot::decidePush(std::uint64_t now) {
   if (std::isnan(req_.goal_x_mm)) {
     const double back = support(box_, alpha) + fp_.front_mm + tune_.standoff_mm;
     start_obj = Vec2(-back * std::cos(alpha), -back * std::sin(alpha));
+  }
+  // A turning push that does not turn: move the line of action outward
+  // along the face (more lever), as far as the face allows.
+  if (R != 0.0f && stroke_count_for_shift_ < strokes_ && last_turn_ratio_ < 0.3) {
+    stroke_count_for_shift_ = strokes_;
+    const double sign = R > 0.0f ? -1.0 : 1.0;   // turning left needs contact right of the centre
+    line_shift_mm_ += 25.0 * sign;
+  }
+  if (line_shift_mm_ != 0.0) {
+    const Vec2 left(-std::sin(alpha), std::cos(alpha));
+    const int f = static_cast<int>(std::lround(normalizeAngle(alpha) / 1.5707963267948966));
+    const double limit = pilot::faceHalfLength(box_, (f % 4 + 4) % 4) - 5.0;
+    const double off = left.dot(start_obj) + line_shift_mm_;
+    const double clamped = std::max(-limit, std::min(limit, off));
+    start_obj += (clamped - left.dot(start_obj)) * left;
   }
   // The nearest face-normal primitive gives the prior for this line.
   PushPrimitive prim;

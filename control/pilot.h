@@ -144,6 +144,7 @@ class Pilot {
   State state_ = State::kIdle;
   Phase phase_ = Phase::kNone;
   std::uint64_t start_us_ = 0, state_since_us_ = 0, views_after_us_ = 0, walk_deadline_us_ = 0;
+  std::uint64_t last_now_us_ = 0;
   std::uint32_t next_queue_id_ = 1, walking_queue_id_ = 0;
   int cycles_ = 0, reacquire_attempts_ = 0, strokes_ = 0, stuck_ = 0, approaches_ = 0;
   int reacquire_step_ = 0;
@@ -161,6 +162,10 @@ class Pilot {
   pilot::Pose world_from_odom_;   // odometry drift correction (see decide())
   pilot::Pose box_world_;         // the box in the corrected world
   bool have_anchor_ = false;
+  double contact_travel_mm_ = 0.0;   // pusher travel after contact, this request (mm)
+  double line_shift_mm_ = 0.0;       // PushTarget: outward shift of a turning push's line (mm)
+  double last_turn_ratio_ = 1.0;     // observed / predicted turn of the last stroke
+  int stroke_count_for_shift_ = 0;
   int avg_n_ = 0;                 // views averaged for the next decision
   double avg_x_ = 0.0, avg_y_ = 0.0, avg_c_ = 0.0, avg_s_ = 0.0;
   std::uint64_t avg_last_us_ = 0;

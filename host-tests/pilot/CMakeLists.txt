@@ -1,5 +1,9 @@
 hakobu_portable_test(test_pilot SOURCES test_pilot_geometry.cpp test_pilot_machine.cpp
                      DEPS hakobu_control hakobu_msg)
+if(TARGET hakobu_cognition_object)
+  hakobu_portable_test(test_pilot_cognition SOURCES test_pilot_cognition.cpp
+                       DEPS hakobu_cognition_object hakobu_vision hakobu_control hakobu_hal)
+endif()
 if(TARGET hakobu_pilot_eval)
   hakobu_host_test(test_pilot_eval SOURCES test_pilot_eval.cpp DEPS hakobu_pilot_eval)
 endif()

@@ -119,8 +119,15 @@ TrialSpec makeTrial(Suite suite, int index, std::uint64_t seed) {
     t.request = control::makePilotRequest(msg::PilotRequest::kPushTarget, static_cast<std::uint32_t>(index + 1));
     control::pilot::PushPrimitive prim;
     prim.face = r.pick(4);
+    bool rotate = suite == Suite::kPush && r.uni(0.0, 1.0) < 0.25;
+    if (rotate) {
+      // Turning needs a face long enough to push well off its centre: one of
+      // the long faces (pushing along the box's x), if it is long enough.
+      prim.face = r.pick(2) * 2;
+      rotate = control::pilot::faceHalfLength(box, prim.face) >= fp.half_width_mm + 40.0;
+      if (!rotate) prim.face = r.pick(4);
+    }
     const double alpha = control::pilot::faceAngle(prim.face);
-    const bool rotate = suite == Suite::kPush && r.uni(0.0, 1.0) < 0.25;
     if (rotate) {
       const double sign = r.pick(2) ? 1.0 : -1.0;
       t.request.push_rotation_rad = static_cast<float>(sign * r.uni(0.25, 0.6));

@@ -1,0 +1,35 @@
+// The Pilot (control/pilot.h) behind the cognition object's PilotSeam:
+//
+//   cognition::PilotAdapter pilot;
+//   cognition_object.setPilot(&pilot);
+//
+// Forwards every call; control/ knows nothing of the cognition object.
+#pragma once
+
+#include "control/pilot.h"
+#include "firmware/cognition/CognitionObject.h"
+
+namespace hakobu::cognition {
+
+class PilotAdapter : public PilotSeam {
+ public:
+  explicit PilotAdapter(const control::PilotTuning& t = control::PilotTuning()) : pilot_(t) {}
+  bool request(const msg::PilotRequest& r, std::uint64_t now_us) override { return pilot_.request(r, now_us); }
+  void stop(std::uint64_t now_us) override { pilot_.stop(now_us); }
+  void onOdometry(const msg::Odometry& o) override { pilot_.onOdometry(o); }
+  void onTarget(const msg::TargetModel& m) override { pilot_.onTarget(m); }
+  void onWaypointStatus(const msg::WaypointStatus& s) override { pilot_.onWaypointStatus(s); }
+  void tick(std::uint64_t now_us) override { pilot_.tick(now_us); }
+  bool popWaypoints(msg::WaypointQueue* out) override { return pilot_.popWaypoints(out); }
+  bool popHead(msg::HeadCommand* out) override { return pilot_.popHead(out); }
+  bool popEvent(msg::PilotEvent* out) override { return pilot_.popEvent(out); }
+  bool busy() const override { return pilot_.busy(); }
+
+  control::Pilot& pilot() { return pilot_; }
+  const control::Pilot& pilot() const { return pilot_; }
+
+ private:
+  control::Pilot pilot_;
+};
+
+}  // namespace hakobu::cognition
