@@ -253,6 +253,24 @@ bool inBand(const LinePiece& b, std::int32_t px_q8, std::int32_t py_q8) {
   return absl(d) <= std::int64_t{b.band_hw_q8} * 4096;
 }
 
+// Pixels of the piece's region in the two strips, one width wide, beside its band.
+std::int64_t flankPixels(const SegmentBuffers& seg, const LinePiece& p) {
+  std::int64_t count = 0;
+  const std::int32_t w = p.width_q8 > 256 ? p.width_q8 : 256;
+  for (int side = -1; side <= 1; side += 2) {
+    LinePiece strip = p;
+    strip.band_rho_q8 = p.band_rho_q8 + side * (p.band_hw_q8 + w / 2 + 128);
+    strip.band_hw_q8 = w / 2;
+    const Region& g = seg.regions[p.region];
+    for (std::uint16_t i = g.first_run; i != Run::kNone; i = seg.runs[i].next) {
+      std::int32_t xa, xb;
+      runSpan(strip, seg.runs[i], xa, xb);
+      if (xa <= xb) count += xb - xa + 1;
+    }
+  }
+  return count;
+}
+
 // Splits a region that is not one bar into bands of strong Hough support.
 void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t ri, LineBuffers& out) {
   const Region& g = seg.regions[ri];
@@ -335,7 +353,16 @@ void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t 
     used[num_used - 1].band_ny_q12 = p->band_ny_q12;
     used[num_used - 1].band_rho_q8 = p->band_rho_q8;
     used[num_used - 1].band_hw_q8 = p->band_hw_q8 + 384;
-    if (!finishPiece(seg, prm, *p)) --out.num_pieces;
+    if (!finishPiece(seg, prm, *p)) {
+      --out.num_pieces;
+      continue;
+    }
+    // A band cut out of a blob (a filled surface of the colour) has the
+    // region on both sides along its length: no tape, and no more to find.
+    if (flankPixels(seg, *p) * 100 > p->n * 35) {
+      --out.num_pieces;
+      break;
+    }
   }
 }
 

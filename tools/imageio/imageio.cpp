@@ -144,6 +144,14 @@ bool writeBandRaw(const std::string& path, const std::uint8_t* bands, std::strin
   return ok;
 }
 
+bool readFrame(const std::string& path, bool band_raw, YuvImage& out, std::string& err) {
+  if (!band_raw) return readYuvPng(path, out, err);
+  std::vector<std::uint8_t> bands;
+  if (!readBandRaw(path, bands, err)) return false;
+  fromBands(bands.data(), out);
+  return true;
+}
+
 static std::uint8_t clamp8(int v) { return static_cast<std::uint8_t>(v < 0 ? 0 : v > 255 ? 255 : v); }
 
 RgbImage toRgb(const YuvImage& im) {

@@ -8,6 +8,7 @@
 //   fromBands      band layout -> YuvImage (Y_LL, Cb, Cr)
 //   readBandRaw    a raw layer-H frame file of exactly ers7::kFrameBytes bytes
 //   writeBandRaw   the same
+//   readFrame      either of the two file kinds into a YuvImage
 //   toRgb          BT.601 YUV -> RGB for viewing (RgbImage, interleaved R,G,B)
 //   writeRgbPng / readRgbPng  plain RGB PNG files (R,G,B order in memory)
 // Functions return false and set `err` to a message naming the file on failure.
@@ -41,6 +42,9 @@ bool toBands(const YuvImage& im, std::uint8_t* bands, std::string& err);
 void fromBands(const std::uint8_t* bands, YuvImage& out);
 bool readBandRaw(const std::string& path, std::vector<std::uint8_t>& bands, std::string& err);
 bool writeBandRaw(const std::string& path, const std::uint8_t* bands, std::string& err);
+
+// A frame file: a YUV-PNG (band_raw false) or a raw layer-H band frame.
+bool readFrame(const std::string& path, bool band_raw, YuvImage& out, std::string& err);
 
 RgbImage toRgb(const YuvImage& im);
 bool writeRgbPng(const std::string& path, const RgbImage& im, std::string& err);
