@@ -227,11 +227,14 @@ WalkVelocity WaypointExecutor::track(const Pose2D& now, bool* reached) {
 
 WalkVelocity WaypointExecutor::limit(const WalkVelocity& want, double dt_s) const {
   const double dv = limits_.accel_mm_s2 * dt_s, dw = limits_.accel_rad_s2 * dt_s;
+  WalkVelocity w{clampAbs(want.vx_mm_s, limits_.max_vx_mm_s), clampAbs(want.vy_mm_s, limits_.max_vy_mm_s),
+                 clampAbs(want.omega_rad_s, limits_.max_omega_rad_s)};
+  if (envelope_) w = envelope_(envelope_ctx_, w);
+  // Moving from one point of a convex envelope toward another stays inside it.
   WalkVelocity out;
-  out.vx_mm_s = cmd_.vx_mm_s + clampAbs(clampAbs(want.vx_mm_s, limits_.max_vx_mm_s) - cmd_.vx_mm_s, dv);
-  out.vy_mm_s = cmd_.vy_mm_s + clampAbs(clampAbs(want.vy_mm_s, limits_.max_vy_mm_s) - cmd_.vy_mm_s, dv);
-  out.omega_rad_s =
-      cmd_.omega_rad_s + clampAbs(clampAbs(want.omega_rad_s, limits_.max_omega_rad_s) - cmd_.omega_rad_s, dw);
+  out.vx_mm_s = cmd_.vx_mm_s + clampAbs(w.vx_mm_s - cmd_.vx_mm_s, dv);
+  out.vy_mm_s = cmd_.vy_mm_s + clampAbs(w.vy_mm_s - cmd_.vy_mm_s, dv);
+  out.omega_rad_s = cmd_.omega_rad_s + clampAbs(w.omega_rad_s - cmd_.omega_rad_s, dw);
   return out;
 }
 

@@ -67,6 +67,17 @@ class WaypointExecutor {
 
   explicit WaypointExecutor(const ExecutorLimits& limits = ExecutorLimits{});
 
+  // An extra, convex velocity envelope the walk imposes (e.g. WalkEngine's:
+  // fast forward and fast turning together exceed the legs' reach).  The
+  // executor scales its wish into it before the acceleration limits, so the
+  // walk never has to clip what the executor sends.  fn(ctx, v) returns v
+  // scaled into the envelope; nullptr: none.
+  using EnvelopeFn = WalkVelocity (*)(const void* ctx, const WalkVelocity& v);
+  void setEnvelope(EnvelopeFn fn, const void* ctx) {
+    envelope_ = fn;
+    envelope_ctx_ = ctx;
+  }
+
   // Applies a queue message at the current pose; false when refused.
   bool apply(const msg::WaypointQueue& q, const Pose2D& now);
   // One motion frame of dt_s seconds: the velocity to walk.
@@ -101,6 +112,8 @@ class WaypointExecutor {
   WalkVelocity limit(const WalkVelocity& want, double dt_s) const;
 
   ExecutorLimits limits_;
+  EnvelopeFn envelope_ = nullptr;
+  const void* envelope_ctx_ = nullptr;
   msg::Waypoint plan_[kCapacity];
   std::size_t head_ = 0, count_ = 0;        // ring buffer of waiting waypoints
 
