@@ -11,7 +11,9 @@
 //   - Positive neck tilt looks up; positive pan looks left; positive nod
 //     looks up.
 //   - Leg: positive rotator swings the leg forward/out, positive elevator
-//     lifts it away from the body, positive knee bends it.
+//     lifts it away from the body, positive knee bends it.  "Out" along x, as
+//     the leg DH tables below give it: positive rotator moves a front paw
+//     forward and a rear paw backward.
 //   - At tilt = pan = nod = 0 the optical axis points along body +x, level;
 //     image right is body -y, image down is body -z.
 //   - Body frame: origin at the midpoint of the four shoulder/hip joints,
