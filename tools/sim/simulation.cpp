@@ -76,8 +76,9 @@ Simulation::Simulation(const Scenario& scenario, const SimOptions& options)
     writer_.reset(new log::LogWriter(*sink_));
     if (!writer_->begin()) throw std::runtime_error(options.log_path + ": cannot write the log header");
     writer_->writeText(0, ("hakobu sim: scenario " + scenario.name + " (" + scenario.source + "), seed " +
-                           std::to_string(options.seed) + ", target spec " + scenario.target_spec_json)
-                              .c_str());
+                           std::to_string(options.seed)).c_str());
+    // Replay reads the box's spec from here when not given one.
+    writer_->writeText(0, (std::string(kTargetSpecText) + scenario.target_spec_json).c_str());
   }
 }
 

@@ -53,6 +53,9 @@ class Sink;
 
 namespace hakobu::sim {
 
+// The Text record that carries the scenario's target spec JSON in a log.
+constexpr const char* kTargetSpecText = "target_spec ";
+
 struct SimOptions {
   bool render = true;              // render camera frames (off: physics and timing only)
   bool realtime = false;           // pace the loop to the wall clock
