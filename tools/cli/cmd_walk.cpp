@@ -1,0 +1,318 @@
+// hakobu walk: the locomotion figures.  `calibrate` fits the walk
+// calibration to the walkcal measurements and prints its residuals;
+// `table` walks the walk engine through commands across its speed envelope
+// and prints commanded versus achieved speeds (achieved measured from the
+// legs: the body motion the stance paws' joint trajectories imply, feet
+// assumed not to slip), joint speed use and clipping counts.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "control/leg_kinematics.h"
+#include "control/odometry.h"
+#include "control/walk_calibration.h"
+#include "control/walk_engine.h"
+#include "tools/cli/command.h"
+
+namespace {
+
+using namespace hakobu;
+using namespace hakobu::control;
+
+const char* const kWalkcalFiles[] = {"final3fs.txt", "final3bs.txt", "final3fr.txt",
+                                     "final3br.txt", "final3sr.txt", "final3rr.txt"};
+
+void usage() {
+  std::printf(
+      "usage: hakobu walk calibrate [--walkcal DIR] [--json]\n"
+      "       hakobu walk table [--json | --json-out FILE] [--locus ellipse|rectangle]\n\n"
+      "calibrate  fits control::WalkCalibration to DIR/final3*.txt (default\n"
+      "           ../shared/data/ers7/walkcal) and prints per-axis and per-file residuals,\n"
+      "           the fitted gains and the odometry noise fractions they imply.\n"
+      "table      commanded versus achieved speed of the walk engine for commands across\n"
+      "           its envelope (achieved from the legs' joint trajectories, no slip), the\n"
+      "           fastest joint as a share of its speed limit, clip counts, and a sweep of a\n"
+      "           9x9x9 grid over the whole envelope.\n");
+}
+
+bool readFile(const std::string& path, std::string* out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::ostringstream s;
+  s << f.rdbuf();
+  *out = s.str();
+  return true;
+}
+
+int calibrate(int argc, char** argv) {
+  std::string dir = std::string(HAKOBU_SHARED_DATA) + "/ers7/walkcal";
+  bool json = false;
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--walkcal") && i + 1 < argc) dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--json")) json = true;
+    else {
+      std::fprintf(stderr, "hakobu walk calibrate: unknown argument '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+  std::vector<WalkCalSample> samples(1024);
+  std::size_t n = 0;
+  std::size_t file_begin[7] = {};
+  for (int f = 0; f < 6; ++f) {
+    const std::string path = dir + "/" + kWalkcalFiles[f];
+    std::string text;
+    file_begin[f] = n;
+    if (!readFile(path, &text)) {
+      std::fprintf(stderr, "hakobu walk calibrate: %s: cannot read\n", path.c_str());
+      return 1;
+    }
+    WalkCalError err;
+    if (!parseWalkCal(text.data(), text.size(), path.c_str(), walkCalMeasuredAxes(kWalkcalFiles[f]),
+                      samples.data(), samples.size(), &n, &err)) {
+      std::fprintf(stderr, "hakobu walk calibrate: %s\n", err.text);
+      return 1;
+    }
+  }
+  file_begin[6] = n;
+  WalkCalibration cal;
+  WalkCalFitReport rep;
+  if (!cal.fit(samples.data(), n, &rep)) {
+    std::fprintf(stderr, "hakobu walk calibrate: %s: too few measurements per axis to fit\n", dir.c_str());
+    return 1;
+  }
+  const OdometryNoise noise = noiseFromFit(rep);
+  const char* axis[3] = {"forward mm/s", "strafe mm/s", "turn rad/s"};
+  if (json) {
+    std::printf("{\"samples\":%zu,\"rows\":[%zu,%zu,%zu],", n, rep.rows[0], rep.rows[1], rep.rows[2]);
+    std::printf("\"rms_uncalibrated\":[%.4f,%.4f,%.5f],", rep.rms_uncalibrated[0], rep.rms_uncalibrated[1],
+                rep.rms_uncalibrated[2]);
+    std::printf("\"rms_calibrated\":[%.4f,%.4f,%.5f],", rep.rms_calibrated[0], rep.rms_calibrated[1],
+                rep.rms_calibrated[2]);
+    std::printf("\"max_calibrated\":[%.4f,%.4f,%.5f],", rep.max_calibrated[0], rep.max_calibrated[1],
+                rep.max_calibrated[2]);
+    std::printf("\"gains\":[");
+    for (int a = 0; a < 3; ++a)
+      std::printf("%s[%.5f,%.5f,%.5f,%.5f]", a ? "," : "", cal.gain(a, 0), cal.gain(a, 1), cal.gain(a, 2),
+                  cal.gain(a, 3));
+    std::printf("],\"odometry_noise\":{\"xy_per_mm\":%.4f,\"theta_per_rad\":%.4f}}\n", noise.xy_per_mm,
+                noise.theta_per_rad);
+    return 0;
+  }
+  std::printf("walk calibration fitted to %zu measurements in %s\n\n", n, dir.c_str());
+  std::printf("%-14s %5s %16s %14s %12s\n", "axis", "rows", "rms commanded", "rms fitted", "max fitted");
+  for (int a = 0; a < 3; ++a)
+    std::printf("%-14s %5zu %16.4f %14.4f %12.4f\n", axis[a], rep.rows[a], rep.rms_uncalibrated[a],
+                rep.rms_calibrated[a], rep.max_calibrated[a]);
+  std::printf("\nper file (rms residual of the measured axes, fitted; commanded in brackets)\n");
+  for (int f = 0; f < 6; ++f) {
+    std::printf("  %-13s", kWalkcalFiles[f]);
+    for (int a = 0; a < 3; ++a) {
+      double s0 = 0, s1 = 0;
+      int m = 0;
+      for (std::size_t i = file_begin[f]; i < file_begin[f + 1]; ++i) {
+        const WalkCalSample& s = samples[i];
+        if (!(s.measured_mask & axisBit(static_cast<WalkAxis>(a)))) continue;
+        const WalkVelocity p = cal.predict({s.commanded[0], s.commanded[1], s.commanded[2]});
+        const double pr[3] = {p.vx_mm_s, p.vy_mm_s, p.omega_rad_s};
+        s0 += std::pow(s.measured[a] - s.commanded[a], 2);
+        s1 += std::pow(s.measured[a] - pr[a], 2);
+        ++m;
+      }
+      if (m) std::printf("  %s %8.3f (%8.3f)", a == 0 ? "fwd" : (a == 1 ? "str" : "trn"), std::sqrt(s1 / m),
+                         std::sqrt(s0 / m));
+      else std::printf("  %s %8s %10s", a == 0 ? "fwd" : (a == 1 ? "str" : "trn"), "-", "");
+    }
+    std::printf("\n");
+  }
+  std::printf("\ngains (achieved = g0 max(vx,0) + g1 min(vx,0) + g2 vy + g3 omega)\n");
+  for (int a = 0; a < 3; ++a)
+    std::printf("  %-13s %8.4f %8.4f %8.4f %8.4f\n", axis[a], cal.gain(a, 0), cal.gain(a, 1), cal.gain(a, 2),
+                cal.gain(a, 3));
+  std::printf("\nodometry noise from the residuals: %.3f of the distance walked, %.3f of the angle turned\n",
+              noise.xy_per_mm, noise.theta_per_rad);
+  return 0;
+}
+
+struct Walked {
+  WalkVelocity commanded, envelope, achieved;
+  double max_speed_ratio = 0;
+  WalkCounters counters;
+  double us_per_frame = 0;
+};
+
+// Walks `cmd` from a stand for `seconds`, measuring the body velocity from
+// the stance paws over the last `measure_s` seconds, then stops.
+Walked walkOnce(const WalkParams& p, const WalkVelocity& cmd, double seconds, double measure_s) {
+  WalkEngine e(p);
+  Walked w;
+  w.commanded = cmd;
+  bool clipped = false;
+  w.envelope = e.clipToEnvelope(cmd, &clipped);
+  double q[ers7::kNumJoints] = {}, prev[ers7::kNumJoints];
+  e.step(0, q);
+  std::copy(q, q + ers7::kNumJoints, prev);
+  Eigen::Vector3d paw_prev[ers7::kNumLegs];
+  bool stance_prev[ers7::kNumLegs] = {};
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  const int frames = static_cast<int>(seconds / WalkEngine::kFrameS);
+  const int measure_from = frames - static_cast<int>(measure_s / WalkEngine::kFrameS);
+  const auto t0 = std::chrono::steady_clock::now();
+  int stepped = 0;
+  for (int i = 1; i <= frames + 150; ++i) {
+    const std::uint64_t t = static_cast<std::uint64_t>(i) * ers7::kMotionFramePeriodUs;
+    e.setCommand(i <= frames ? cmd : WalkVelocity{}, t);
+    e.step(t, q);
+    ++stepped;
+    for (int j = ers7::kLFRotator; j < ers7::kNumJoints; ++j) {
+      const double r = std::fabs(q[j] - prev[j]) / (ers7::kJoints[j].max_speed_rad_s * WalkEngine::kFrameS);
+      w.max_speed_ratio = std::fmax(w.max_speed_ratio, r);
+      prev[j] = q[j];
+    }
+    for (int l = 0; l < static_cast<int>(ers7::kNumLegs); ++l) {
+      const ers7::Leg leg = static_cast<ers7::Leg>(l);
+      const int j0 = ers7::legJoint(leg, 0);
+      LegAngles a;
+      a.rotator = q[j0];
+      a.elevator = q[j0 + 1];
+      a.knee = q[j0 + 2];
+      const Eigen::Vector3d paw = pawInBody(leg, a);
+      const bool stance = e.pawTarget(leg).z() == e.neutral(leg).z();
+      if (i > measure_from && i <= frames && stance && stance_prev[l]) {
+        const Eigen::Vector3d d = (paw - paw_prev[l]) / WalkEngine::kFrameS;
+        const Eigen::Vector3d mid = 0.5 * (paw + paw_prev[l]);
+        // paw velocity = -(v + omega x p): two equations per stance paw.
+        const Eigen::Vector3d rx(-1, 0, mid.y()), ry(0, -1, -mid.x());
+        ata += rx * rx.transpose() + ry * ry.transpose();
+        atb += rx * d.x() + ry * d.y();
+      }
+      paw_prev[l] = paw;
+      stance_prev[l] = stance;
+    }
+  }
+  w.us_per_frame = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / stepped;
+  const Eigen::Vector3d v = ata.ldlt().solve(atb);
+  w.achieved = {v[0], v[1], v[2]};
+  w.counters = e.counters();
+  return w;
+}
+
+double pct(double achieved, double wanted) {
+  return std::fabs(wanted) < 1e-9 ? 0.0 : 100.0 * (achieved - wanted) / wanted;
+}
+
+int table(int argc, char** argv) {
+  bool json = false;
+  const char* json_out = nullptr;
+  WalkParams p;
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--json")) json = true;
+    else if (!std::strcmp(argv[i], "--json-out") && i + 1 < argc) json_out = argv[++i];
+    else if (!std::strcmp(argv[i], "--locus") && i + 1 < argc) {
+      const std::string l = argv[++i];
+      if (l == "rectangle") p.locus = WalkParams::kRectangle;
+      else if (l != "ellipse") {
+        std::fprintf(stderr, "hakobu walk table: --locus: '%s' is not ellipse or rectangle\n", l.c_str());
+        return 2;
+      }
+    } else {
+      std::fprintf(stderr, "hakobu walk table: unknown argument '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+  const WalkVelocity cmds[] = {{60, 0, 0},    {120, 0, 0},  {180, 0, 0},   {-90, 0, 0},   {-180, 0, 0},
+                               {0, 70, 0},    {0, 140, 0},  {0, -140, 0},  {0, 0, 0.9},   {0, 0, -1.8},
+                               {120, 60, 0},  {150, 0, 0.5}, {100, 0, -1.0}, {0, 100, 0.6}, {-100, -80, 0.4}};
+  std::vector<Walked> rows;
+  for (const WalkVelocity& c : cmds) rows.push_back(walkOnce(p, c, 3.0, 1.65));
+  // The sweep: a 9x9x9 grid over the whole envelope (scaled into it).
+  int grid = 0;
+  double worst_speed = 0, worst_err = 0;
+  std::uint32_t clips = 0;
+  const int n = 9;
+  for (int ix = 0; ix < n; ++ix)
+    for (int iy = 0; iy < n; ++iy)
+      for (int iw = 0; iw < n; ++iw) {
+        const double f = 2.0 / (n - 1);
+        const WalkVelocity c{(ix * f - 1) * ers7::kMaxForwardMmS, (iy * f - 1) * ers7::kMaxSidewaysMmS,
+                             (iw * f - 1) * ers7::kMaxTurnRadS};
+        const Walked w = walkOnce(p, c, 2.2, 1.1);
+        ++grid;
+        worst_speed = std::fmax(worst_speed, w.max_speed_ratio);
+        const WalkCounters& k = w.counters;
+        clips += k.clipped_strokes + k.ik_failures + k.clipped_joints + k.rate_limited;
+        const double e = std::hypot(std::hypot(w.achieved.vx_mm_s - w.envelope.vx_mm_s,
+                                               w.achieved.vy_mm_s - w.envelope.vy_mm_s),
+                                    100 * (w.achieved.omega_rad_s - w.envelope.omega_rad_s));
+        worst_err = std::fmax(worst_err, e);
+      }
+  double us = 0;
+  for (const Walked& w : rows) us += w.us_per_frame;
+  us /= rows.size();
+  std::FILE* jf = json ? stdout : (json_out ? std::fopen(json_out, "w") : nullptr);
+  if (json_out && !jf) {
+    std::fprintf(stderr, "hakobu walk table: %s: cannot write\n", json_out);
+    return 1;
+  }
+  if (jf) {
+    std::fprintf(jf, "{\"locus\":\"%s\",\"table\":[", p.locus == WalkParams::kRectangle ? "rectangle" : "ellipse");
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const Walked& w = rows[i];
+      std::fprintf(jf, "%s{\"commanded\":[%.1f,%.1f,%.3f],\"envelope\":[%.1f,%.1f,%.3f],\"achieved\":[%.1f,%.1f,%.3f],"
+                  "\"max_joint_speed_pct\":%.1f,\"clipped\":%u}",
+                  i ? "," : "", w.commanded.vx_mm_s, w.commanded.vy_mm_s, w.commanded.omega_rad_s,
+                  w.envelope.vx_mm_s, w.envelope.vy_mm_s, w.envelope.omega_rad_s, w.achieved.vx_mm_s,
+                  w.achieved.vy_mm_s, w.achieved.omega_rad_s, 100 * w.max_speed_ratio,
+                  w.counters.clipped_strokes + w.counters.ik_failures + w.counters.clipped_joints +
+                      w.counters.rate_limited);
+    }
+    std::fprintf(jf, "],\"sweep\":{\"commands\":%d,\"max_joint_speed_pct\":%.1f,\"clipped\":%u,"
+                "\"worst_achieved_error\":%.3f},\"host_us_per_frame\":%.2f,\"frame_budget_pct\":%.4f}\n",
+                grid, 100 * worst_speed, clips, worst_err, us, 100 * us / ers7::kMotionFramePeriodUs);
+    if (jf != stdout) std::fclose(jf);
+    if (json) return 0;
+  }
+  std::printf("walk engine (%s locus): commanded vs achieved (from the legs, feet not slipping)\n\n",
+              p.locus == WalkParams::kRectangle ? "rectangle" : "half-ellipse");
+  std::printf("%26s  %26s  %26s  %18s  %6s  %4s\n", "commanded (mm/s mm/s rad/s)", "envelope", "achieved",
+              "error % of envelope", "joint%", "clip");
+  for (const Walked& w : rows) {
+    std::printf("%8.1f %8.1f %8.3f  %8.1f %8.1f %8.3f  %8.1f %8.1f %8.3f  %5.1f %5.1f %5.1f  %6.1f  %4u\n",
+                w.commanded.vx_mm_s, w.commanded.vy_mm_s, w.commanded.omega_rad_s, w.envelope.vx_mm_s,
+                w.envelope.vy_mm_s, w.envelope.omega_rad_s, w.achieved.vx_mm_s, w.achieved.vy_mm_s,
+                w.achieved.omega_rad_s, pct(w.achieved.vx_mm_s, w.envelope.vx_mm_s),
+                pct(w.achieved.vy_mm_s, w.envelope.vy_mm_s), pct(w.achieved.omega_rad_s, w.envelope.omega_rad_s),
+                100 * w.max_speed_ratio,
+                w.counters.clipped_strokes + w.counters.ik_failures + w.counters.clipped_joints +
+                    w.counters.rate_limited);
+  }
+  std::printf("\nsweep: %d commands over the envelope (9x9x9 grid), fastest joint at %.1f %% of its speed limit,\n"
+              "       %u clipped joint values, worst |achieved - envelope| %.3f (mm/s; turn x100 mm)\n",
+              grid, 100 * worst_speed, clips, worst_err);
+  std::printf("host time: %.2f us per motion frame (%.3f %% of the 8 ms frame)\n", us,
+              100 * us / ers7::kMotionFramePeriodUs);
+  return 0;
+}
+
+int runWalk(int argc, char** argv) {
+  if (argc < 2 || hakobu::cli::wantsHelp(argc, argv)) {
+    usage();
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string sub = argv[1];
+  if (sub == "calibrate") return calibrate(argc, argv);
+  if (sub == "table") return table(argc, argv);
+  std::fprintf(stderr, "hakobu walk: unknown subcommand '%s' (calibrate, table)\n", sub.c_str());
+  return 2;
+}
+
+}  // namespace
+
+HAKOBU_COMMAND(walk, "walk calibration residuals and the walk engine's commanded-vs-achieved table", runWalk);
