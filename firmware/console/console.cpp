@@ -163,7 +163,7 @@ std::size_t Console::openSessions() const {
   return n;
 }
 
-int Console::open() {
+int Console::openSession() {
   for (std::size_t i = 0; i < kMaxSessions; ++i) {
     if (sessions_[i].open) continue;
     Session& s = sessions_[i];
@@ -180,14 +180,14 @@ int Console::open() {
   return -1;
 }
 
-void Console::close(int s) {
+void Console::closeSession(int s) {
   if (!sessionValid(s)) return;
   sessions_[s].open = false;
   sessions_[s].authorised = false;
   sessions_[s].editor.reset();   // a half-typed line is forgotten, never run
 }
 
-void Console::receive(int s, const std::uint8_t* data, std::size_t size) {
+void Console::receiveBytes(int s, const std::uint8_t* data, std::size_t size) {
   for (std::size_t i = 0; i < size && sessionValid(s); ++i) {
     const LineEditor::Result r = sessions_[s].editor.feed(data[i]);
     if (r == LineEditor::kLine) {

@@ -88,11 +88,16 @@ class Console : public Sessions {
   // Adds an object whose ports `status` reports (caller keeps it alive).
   bool watch(const hal::Object* object);
 
-  // Sessions
+  // Sessions.  Defined inline on purpose: with no out-of-line virtual
+  // function (no key function) the type_info that RTTI-enabled code
+  // (tests, sanitizers) needs is emitted where it is used, although this
+  // library is built with -fno-rtti.
   void setOutput(Output* out) override { out_ = out; }
-  int open() override;
-  void receive(int session, const std::uint8_t* data, std::size_t size) override;
-  void close(int session) override;
+  int open() override { return openSession(); }
+  void receive(int session, const std::uint8_t* data, std::size_t size) override {
+    receiveBytes(session, data, size);
+  }
+  void close(int session) override { closeSession(session); }
   std::size_t openSessions() const;
 
   // What the console's observers received.
@@ -127,6 +132,9 @@ class Console : public Sessions {
   void say(int session, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
   void broadcast(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
   bool sessionValid(int session) const;
+  int openSession();
+  void receiveBytes(int session, const std::uint8_t* data, std::size_t size);
+  void closeSession(int session);
   void fillCommon(msg::PilotRequest& r) const;
   void submit(int session, msg::PilotRequest& r, const char* what);
 

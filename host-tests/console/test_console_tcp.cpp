@@ -259,10 +259,14 @@ TEST(ConsoleTcp, ClientsBeyondTheSessionsAreToldAndClosed) {
   Client extra(server.port());
   EXPECT_EQ(extra.line(), "error: console busy: every session is in use; try later");
   EXPECT_EQ(extra.line(), "<eof>");
+  // The counts are published after each poll: see all sessions taken
+  // before waiting for one to be given back.
+  ASSERT_TRUE(eventually([&] { return server.openSessions() == console::kMaxSessions; }));
   held[0]->close();
   ASSERT_TRUE(eventually([&] { return server.openSessions() == console::kMaxSessions - 1; }));
   Client next(server.port());
-  EXPECT_EQ(next.line().rfind("hakobu console", 0), 0u);
+  const std::string greeting = next.line();
+  EXPECT_EQ(greeting.rfind("hakobu console", 0), 0u) << greeting;
 }
 
 TEST(ConsoleTcp, OverlongLineOverTcpIsRefused) {
