@@ -135,6 +135,9 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   have_start_ = false;
   have_anchor_ = false;
   contact_travel_mm_ = 0.0;
+  have_rel_ = false;
+  sxy_ = sxx_ = txy_ = txx_ = 0.0;
+  odo_scale_ = turn_scale_ = 1.0;
   line_shift_mm_ = 0.0;
   last_turn_ratio_ = 1.0;
   stroke_count_for_shift_ = 0;
@@ -443,10 +446,39 @@ void Pilot::decide(std::uint64_t now) {
     box_world_ = box_.pose;
     have_anchor_ = true;
   } else if (stroke_.valid) {
-    box_world_ = world_from_odom_ * box_.pose;   // moved by our push
+    // Moved by our push: the robot's odometry over the stroke, corrected
+    // by the scale learnt while the box stood still, carries the box.
+    const Pose r = robotPose();
+    Pose corrected(box_.pose.x + (odo_scale_ - 1.0) * (r.x - stroke_.robot_start.x),
+                   box_.pose.y + (odo_scale_ - 1.0) * (r.y - stroke_.robot_start.y),
+                   box_.pose.theta + (turn_scale_ - 1.0) * angleDiff(r.theta, stroke_.robot_start.theta));
+    box_world_ = world_from_odom_ * corrected;
+    world_from_odom_ = box_world_ * box_.pose.inverse();
   } else {
+    // Standing still: learn the odometry's scale from the robot's motion
+    // relative to the box (what vision saw) against what odometry said.
+    if (have_rel_) {
+      const Pose rb = box_.pose.inverse() * robotPose();
+      const double d_true = std::hypot(rb.x - rel_robot_.x, rb.y - rel_robot_.y);
+      const double d_odo = std::hypot(odom_.x_mm - rel_odo_.x, odom_.y_mm - rel_odo_.y);
+      if (d_odo > 60.0) {
+        sxy_ += d_true * d_odo;
+        sxx_ += d_odo * d_odo;
+      }
+      const double t_true = angleDiff(rb.theta, rel_robot_.theta);
+      const double t_odo = angleDiff(odom_.theta_rad, rel_odo_.theta);
+      if (std::fabs(t_odo) > 0.15) {
+        txy_ += t_true * t_odo;
+        txx_ += t_odo * t_odo;
+      }
+      if (sxx_ > 400.0 * 400.0) odo_scale_ = clampd(sxy_ / sxx_, 0.8, 1.25);
+      if (txx_ > 1.0) turn_scale_ = clampd(txy_ / txx_, 0.8, 1.25);
+    }
     world_from_odom_ = box_world_ * box_.pose.inverse();
   }
+  rel_robot_ = box_.pose.inverse() * robotPose();
+  rel_odo_ = robotPose();
+  have_rel_ = true;
   if (!have_odom_) {   // no pose yet: wait for one
     enterModel(now, now);
     return;
@@ -659,6 +691,7 @@ bool Pilot::strokeOrApproach(const Vec2& start_obj, double alpha, const PushPrim
   stroke_.gap_mm = std::max(0.0, gap);
   stroke_.forward_mm = fwd;
   stroke_.odo_start_mm = odom_.distance_mm;
+  stroke_.robot_start = robotPose();
   ++strokes_;
   sendWalk(w, n, now);
   return true;

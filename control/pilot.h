@@ -108,6 +108,7 @@ class Pilot {
     double gap_mm = 0.0;        // chest to face when the forward walk began
     double forward_mm = 0.0;    // planned forward walk
     double odo_start_mm = 0.0;  // odometry distance when the queue was sent
+    pilot::Pose robot_start;    // odometry pose when the queue was sent
   };
 
   void decide(std::uint64_t now);
@@ -163,6 +164,11 @@ class Pilot {
   pilot::Pose box_world_;         // the box in the corrected world
   bool have_anchor_ = false;
   double contact_travel_mm_ = 0.0;   // pusher travel after contact, this request (mm)
+  // Odometry scale learnt while the box stands still (true / odometry).
+  pilot::Pose rel_robot_, rel_odo_;  // robot in the box frame, and by odometry, at the last decision
+  bool have_rel_ = false;
+  double sxy_ = 0.0, sxx_ = 0.0, txy_ = 0.0, txx_ = 0.0;
+  double odo_scale_ = 1.0, turn_scale_ = 1.0;
   double line_shift_mm_ = 0.0;       // PushTarget: outward shift of a turning push's line (mm)
   double last_turn_ratio_ = 1.0;     // observed / predicted turn of the last stroke
   int stroke_count_for_shift_ = 0;

@@ -146,7 +146,7 @@ constexpr double kMassKg = 1.6;
 constexpr double kFootprintFront = 120.0;      // chest and front paws ahead of the body origin
 constexpr double kFootprintRear = 125.0;       // rear behind the body origin
 constexpr double kFootprintHalfWidth = 90.0;
-constexpr double kChestHalfWidth = 55.0;       // flat part of the chest that pushes
+constexpr double kChestHalfWidth = 80.0;       // what meets a pushed box: chest and front legs
 
 // ---- Camera -----------------------------------------------------------------
 // Layer H of OFbkImageVectorData (odataFBK_YCrCb_HPF).  A row is six bands
