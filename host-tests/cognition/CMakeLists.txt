@@ -1,7 +1,7 @@
 # The Target (box) model and the cognition object.
-hakobu_portable_test(test_cognition
-  SOURCES test_target_spec.cpp test_target_infer.cpp test_target_merge.cpp test_target_view.cpp
-          test_cognition_object.cpp test_target_aim.cpp
+set(cognition_tests test_target_spec.cpp test_target_infer.cpp test_target_merge.cpp
+    test_target_view.cpp test_cognition_object.cpp test_target_aim.cpp test_target_project.cpp)
+hakobu_portable_test(test_cognition SOURCES ${cognition_tests}
   DEPS hakobu_cognition_object hakobu_vision hakobu_config)
 
 # The cognition section of `make bench` (tools/bench/cognition.sh runs it).

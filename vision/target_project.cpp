@@ -1,0 +1,59 @@
+#include "vision/target_project.h"
+
+#include <cmath>
+
+#include "control/frames.h"
+#include "control/head_kinematics.h"
+#include "control/leg_kinematics.h"
+
+namespace hakobu::vision {
+
+Eigen::Isometry3d CameraProjector::egoFromCamera(const msg::LineSet& l) {
+  control::HeadAngles h;
+  h.tilt = l.head_urad[0] * 1e-6;
+  h.pan = l.head_urad[1] * 1e-6;
+  h.nod = l.head_urad[2] * 1e-6;
+  double joints[ers7::kNumJoints] = {};
+  for (std::size_t j = 0; j < ers7::kNumLegs * ers7::kJointsPerLeg; ++j) {
+    joints[ers7::kLFRotator + j] = l.leg_urad[j] * 1e-6;
+  }
+  control::BodyPosture p = control::bodyPosture(control::LegSet::fromJoints(joints));
+  if (p.status != control::PostureStatus::kOk) {
+    const double zero[ers7::kNumJoints] = {};
+    p = control::bodyPosture(control::LegSet::fromJoints(zero));   // the zero stance
+  }
+  return control::egoFromBody(p) * control::bodyFromCamera(h);
+}
+
+int CameraProjector::project(const msg::LineSet& l, const RoleTable& roles, float top_mm,
+                             PlaneView* out) const {
+  const Eigen::Isometry3d ego_from_cam = egoFromCamera(l);
+  int added = 0;
+  const std::uint32_t n = l.num_segments < msg::LineSet::kMaxSegments ? l.num_segments
+                                                                       : msg::LineSet::kMaxSegments;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const msg::LineSegment& s = l.segments[i];
+    const LineRole role = roles.of(s.color);
+    if (role == LineRole::kNone) continue;
+    const Eigen::Vector2d ua(s.x1_q8 / 256.0, s.y1_q8 / 256.0), ub(s.x2_q8 / 256.0, s.y2_q8 / 256.0);
+    const PlaneSegment p = camera_.projectSegmentToPlane(ego_from_cam, ua, ub, top_mm);
+    if (p.status != ProjectStatus::kOk) continue;
+    const double sigma_px = std::fmax(pixel_sigma_, s.residual_q8 / 256.0);
+    auto sigmaAt = [&](double t) {
+      const Eigen::Vector2d uv = ua + t * (ub - ua);
+      const PlaneUncertainty u = camera_.planeUncertainty(ego_from_cam, uv, top_mm);
+      return static_cast<float>(u.status == ProjectStatus::kOk ? u.max_mm_per_px * sigma_px : 100.0);
+    };
+    PlaneLine line;
+    line.a = {static_cast<float>(p.a.x()), static_cast<float>(p.a.y())};
+    line.b = {static_cast<float>(p.b.x()), static_cast<float>(p.b.y())};
+    line.valid_a = (s.flags & msg::LineSegment::kValid1) && !p.clipped_a;
+    line.valid_b = (s.flags & msg::LineSegment::kValid2) && !p.clipped_b;
+    line.sigma_a_mm = sigmaAt(p.t_a);
+    line.sigma_b_mm = sigmaAt(p.t_b);
+    if (out->add(role, line)) ++added;
+  }
+  return added;
+}
+
+}  // namespace hakobu::vision
