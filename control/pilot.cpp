@@ -136,7 +136,10 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   have_anchor_ = false;
   contact_travel_mm_ = 0.0;
   have_rel_ = false;
-  sxy_ = sxx_ = txy_ = txx_ = 0.0;
+  sxy_ = sxx_ = 0.0;
+  h_aa_ = h_ad_ = h_dd_ = h_ae_ = h_de_ = 0.0;
+  h_n_ = 0;
+  drift_rad_per_mm_ = 0.0;
   odo_scale_ = turn_scale_ = 1.0;
   line_shift_mm_ = 0.0;
   last_turn_ratio_ = 1.0;
@@ -451,7 +454,8 @@ void Pilot::decide(std::uint64_t now) {
     const Pose r = robotPose();
     Pose corrected(box_.pose.x + (odo_scale_ - 1.0) * (r.x - stroke_.robot_start.x),
                    box_.pose.y + (odo_scale_ - 1.0) * (r.y - stroke_.robot_start.y),
-                   box_.pose.theta + (turn_scale_ - 1.0) * angleDiff(r.theta, stroke_.robot_start.theta));
+                   box_.pose.theta + (turn_scale_ - 1.0) * angleDiff(r.theta, stroke_.robot_start.theta) +
+                       drift_rad_per_mm_ * std::hypot(r.x - stroke_.robot_start.x, r.y - stroke_.robot_start.y));
     box_world_ = world_from_odom_ * corrected;
     world_from_odom_ = box_world_ * box_.pose.inverse();
   } else {
@@ -465,14 +469,23 @@ void Pilot::decide(std::uint64_t now) {
         sxy_ += d_true * d_odo;
         sxx_ += d_odo * d_odo;
       }
+      // Heading error = (turn scale - 1) * turned + drift * walked: a
+      // two-parameter least-squares fit over the walks seen so far.
       const double t_true = angleDiff(rb.theta, rel_robot_.theta);
       const double t_odo = angleDiff(odom_.theta_rad, rel_odo_.theta);
-      if (std::fabs(t_odo) > 0.15) {
-        txy_ += t_true * t_odo;
-        txx_ += t_odo * t_odo;
-      }
+      const double e = t_true - t_odo;
+      h_aa_ += t_odo * t_odo;
+      h_ad_ += t_odo * d_odo;
+      h_dd_ += d_odo * d_odo;
+      h_ae_ += t_odo * e;
+      h_de_ += d_odo * e;
+      ++h_n_;
       if (sxx_ > 400.0 * 400.0) odo_scale_ = clampd(sxy_ / sxx_, 0.8, 1.25);
-      if (txx_ > 1.0) turn_scale_ = clampd(txy_ / txx_, 0.8, 1.25);
+      const double det = h_aa_ * h_dd_ - h_ad_ * h_ad_;
+      if (h_n_ >= 4 && h_aa_ > 1.0 && h_dd_ > 600.0 * 600.0 && det > 0.05 * h_aa_ * h_dd_) {
+        turn_scale_ = 1.0 + clampd((h_ae_ * h_dd_ - h_de_ * h_ad_) / det, -0.2, 0.2);
+        drift_rad_per_mm_ = clampd((h_de_ * h_aa_ - h_ae_ * h_ad_) / det, -0.0005, 0.0005);
+      }
     }
     world_from_odom_ = box_world_ * box_.pose.inverse();
   }
@@ -760,7 +773,7 @@ void Pilot::decidePushToPose(std::uint64_t now) {
       }
     }
   }
-  if (best_face < 0 || best_raw > 0.9 * cost_now) {
+  if (best_face < 0 || best_raw > 0.97 * cost_now) {
     finish(msg::PilotEvent::kFailure, msg::PilotEvent::kUnreachable, "no push improves the pose", ep.norm(), eth,
            now);
     return;

@@ -57,7 +57,7 @@ struct PilotTuning {
   double standoff_mm = 60.0;           // chest to face at a push start (mm)
   double pose_tolerance_mm = 25.0;     // PushToPose: stop within (mm)
   double pose_tolerance_rad = 0.06;    // (rad)
-  int views_to_average = 4;            // fresh views averaged before each decision
+  int views_to_average = 6;            // fresh views averaged before each decision
   std::uint64_t settle_us = 150000;    // a view counts once this long after a walk (us)
   std::uint64_t model_timeout_us = 2500000;  // wait for a fresh view (us)
   std::uint64_t scan_us = 3000000;     // one head scan (us)
@@ -167,8 +167,10 @@ class Pilot {
   // Odometry scale learnt while the box stands still (true / odometry).
   pilot::Pose rel_robot_, rel_odo_;  // robot in the box frame, and by odometry, at the last decision
   bool have_rel_ = false;
-  double sxy_ = 0.0, sxx_ = 0.0, txy_ = 0.0, txx_ = 0.0;
-  double odo_scale_ = 1.0, turn_scale_ = 1.0;
+  double sxy_ = 0.0, sxx_ = 0.0;
+  double h_aa_ = 0.0, h_ad_ = 0.0, h_dd_ = 0.0, h_ae_ = 0.0, h_de_ = 0.0;   // heading-error fit
+  int h_n_ = 0;
+  double odo_scale_ = 1.0, turn_scale_ = 1.0, drift_rad_per_mm_ = 0.0;
   double line_shift_mm_ = 0.0;       // PushTarget: outward shift of a turning push's line (mm)
   double last_turn_ratio_ = 1.0;     // observed / predicted turn of the last stroke
   int stroke_count_for_shift_ = 0;

@@ -100,8 +100,8 @@ TEST(PlanWorld, ViewsAreInTheOdometryFrame) {
 
 TEST(PilotEval, SmallSuitesMeetTheirTargets) {
   struct Case { Suite s; int n; double min_rate; };
-  const Case cases[] = {{Suite::kGoto, 12, 0.9}, {Suite::kPush, 12, 0.75}, {Suite::kPushTo, 6, 0.4},
-                        {Suite::kFaults, 12, 0.85}};
+  const Case cases[] = {{Suite::kGoto, 12, 0.9}, {Suite::kPush, 12, 0.8}, {Suite::kPushTo, 6, 0.5},
+                        {Suite::kFaults, 12, 0.9}};
   for (const Case& c : cases) {
     SuiteOptions o;
     o.suite = c.s;

@@ -170,9 +170,16 @@ TrialResult runTrial(const TrialSpec& spec, bool record_path) {
   double next_sample = 0.0;
   const int steps = static_cast<int>(kBudgetS / kDt);
   const bool is_goto = req.kind == msg::PilotRequest::kGotoTarget;
+  bool push_began = false;
   for (int i = 0; i < steps && !ended; ++i) {
     now += static_cast<std::uint64_t>(kDt * 1e6);
+    w.allowFaults(pilot.phase() == Pilot::Phase::kApproach);
     w.step(now, kDt);
+    // Push progress counts from where the box stood when pushing began.
+    if (!push_began && pilot.phase() == Pilot::Phase::kPush) {
+      push_began = true;
+      if (req.kind == msg::PilotRequest::kPushTarget) res.box_start = w.trueBox();
+    }
     pilot.onOdometry(w.odometry());
     pilot.onWaypointStatus(w.status());
     msg::TargetModel m;

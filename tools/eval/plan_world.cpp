@@ -51,11 +51,11 @@ void PlanWorld::command(const msg::WaypointQueue& q) {
 
 void PlanWorld::step(std::uint64_t now_us, double dt_s) {
   time_s_ += dt_s;
-  if (!nudged_ && cfg_.nudge_at_s >= 0.0 && time_s_ >= cfg_.nudge_at_s) {
+  if (!nudged_ && faults_allowed_ && cfg_.nudge_at_s >= 0.0 && time_s_ >= cfg_.nudge_at_s) {
     nudged_ = true;
     box_.pose = box_.pose * cfg_.nudge;
   }
-  if (!slipped_ && cfg_.slip_at_s >= 0.0 && time_s_ >= cfg_.slip_at_s) {
+  if (!slipped_ && faults_allowed_ && cfg_.slip_at_s >= 0.0 && time_s_ >= cfg_.slip_at_s) {
     slipped_ = true;
     robot_ = robot_ * cfg_.slip;
   }

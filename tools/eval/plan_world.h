@@ -70,6 +70,9 @@ class PlanWorld {
   void step(std::uint64_t now_us, double dt_s);
   // A queue from the Pilot (kReplace, kAppend, kAbort, kEmergencyStop).
   void command(const msg::WaypointQueue& q);
+  // Nudges and odometry slips happen only while allowed (the evaluation
+  // allows them while the robot approaches: "the box nudged mid-approach").
+  void allowFaults(bool allowed) { faults_allowed_ = allowed; }
 
   msg::Odometry odometry() const;
   msg::WaypointStatus status() const;
@@ -96,7 +99,7 @@ class PlanWorld {
   double distance_mm_ = 0.0;
   double time_s_ = 0.0;
   bool touching_ = false, chest_contact_ = false;
-  bool nudged_ = false, slipped_ = false;
+  bool nudged_ = false, slipped_ = false, faults_allowed_ = true;
 
   msg::WaypointQueue queue_{};
   std::uint32_t index_ = 0;
