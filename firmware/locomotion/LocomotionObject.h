@@ -43,7 +43,7 @@ namespace hakobu::locomotion {
 struct LocomotionConfig {
   std::uint32_t frames_per_message = 4;        // 8 ms frames per EffectorCommand (1..16)
   std::uint32_t messages_in_flight = 2;        // effector messages sent ahead (double buffering)
-  std::uint64_t plan_watchdog_us = 4000000;    // abort a plan with no new queue for this long (0: off)
+  std::uint64_t plan_watchdog_us = 10000000;   // abort a plan with no new queue for this long (0: off)
   control::ExecutorLimits limits;
   control::WalkParams walk;
   control::HeadMotionParams head;
