@@ -132,7 +132,7 @@ void WalkEngine::step(std::uint64_t now_us, double joints[ers7::kNumJoints]) {
     for (int j = ers7::kLFRotator; j < ers7::kNumJoints; ++j) joints[j] = out_[j];
     return;
   }
-  if (p_.watchdog_us && have_command_ && now_us - last_command_us_ > p_.watchdog_us && !isZero(target_)) {
+  if (p_.watchdog_us && have_command_ && now_us > last_command_us_ + p_.watchdog_us && !isZero(target_)) {
     target_ = WalkVelocity{};
     ++counters_.watchdog_stops;
   }
