@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "control/odometry.h"
+#include "control/walk_engine.h"
 #include "control/waypoint_executor.h"
 
 using namespace hakobu;
@@ -317,4 +318,24 @@ TEST(WaypointExecutor, SpeedsAboveTheLimitsAreClippedAndCounted) {
   }
   EXPECT_NEAR(smax, 60, 1e-9);
   EXPECT_EQ(slow.ex.clipped(), 0u);
+}
+
+TEST(WaypointExecutor, StaysInsideTheWalkEnginesEnvelope) {
+  WalkEngine engine;
+  Sim s;
+  s.ex.setEnvelope(&WalkEngine::envelope, &engine);
+  ASSERT_TRUE(s.ex.apply(queue(msg::WaypointQueue::kReplace, 1,
+                               {wp(msg::Waypoint::kEgocentric, 600, 100, 2.0), wp(msg::Waypoint::kTurn, 0, 0, -3.0)}),
+                         s.pose));
+  int outside = 0, frames = 0;
+  while (s.ex.state() == msg::WaypointStatus::kRunning && frames++ < 8000) {
+    s.stepOnce();
+    bool clipped = false;
+    engine.clipToEnvelope(s.prev, &clipped);
+    outside += clipped;
+  }
+  EXPECT_EQ(s.ex.state(), msg::WaypointStatus::kDone);
+  EXPECT_EQ(outside, 0);
+  EXPECT_TRUE(s.limits_ok);
+  EXPECT_NEAR(s.pose.theta, normalizeAngle(-1.0), 0.05);
 }
