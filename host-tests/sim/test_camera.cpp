@@ -9,6 +9,7 @@
 #include "tools/sim/camera.h"
 #include "tools/sim/colour_table.h"
 #include "tools/sim/robot_geometry.h"
+#include "tools/sim/simulation.h"
 
 using namespace hakobu;
 using namespace hakobu::sim;
@@ -50,7 +51,8 @@ Eigen::Vector3d floorAt(const World& w, double u, double v) {
 // WHEN the simulator renders them without camera effects
 // THEN each blob's centroid is within 1 px of the camera model's projection.
 TEST(SimCamera, MarkersLandWhereTheCameraModelProjectsThem) {
-  WorldSpec spec = specFor(1.5);
+  const double ss = SimOptions().supersample;   // the simulator's own render scale
+  WorldSpec spec = specFor(ss);
   spec.has_box = false;
   spec.light.shadows = false;
   struct Pose { double tilt, pan, nod; } poses[] = {{-0.35, 0.0, 0.0}, {-0.6, 0.5, 0.2}, {-0.2, -0.7, -0.1}};
@@ -74,7 +76,7 @@ TEST(SimCamera, MarkersLandWhereTheCameraModelProjectsThem) {
     for (const auto& p : points) s.markers.push_back({p.x(), p.y(), p.z(), 6.0, {1.0, 0.0, 0.0}});
     World w(s);
     stand(w, pose.tilt, pose.pan, pose.nod);
-    Camera camera(w, CameraEffects::none(), 1, 1.5);
+    Camera camera(w, CameraEffects::none(), 1, ss);
     const std::vector<std::uint8_t>& rgb = camera.renderRgb();
     for (const auto& p : points) {
       Eigen::Vector2d expect = project(w, p);

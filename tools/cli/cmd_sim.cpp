@@ -1,6 +1,7 @@
 // hakobu sim: run a scenario in the MuJoCo simulator, closed loop through
 // the hakobu objects, optionally logging everything.
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -21,7 +22,7 @@ using namespace hakobu;
 void usage() {
   std::printf(
       "usage: hakobu sim --scenario NAME|FILE [--log OUT.hlog] [--headless] [--realtime]\n"
-      "                  [--console 127.0.0.1:PORT] [--seed S] [--duration S] [--no-render]\n"
+      "                  [--console 127.0.0.1:PORT] [--seed S] [--duration S] [--no-render] [--no-shadows]\n"
       "                  [--log-frames-every N] [--walkcal DIR] [--tm FILE --col FILE]\n"
       "                  [--target-spec FILE] [--list]\n\n"
       "Runs a scenario (tools/sim/scenarios/NAME.json, or a JSON file) in the MuJoCo world:\n"
@@ -35,6 +36,7 @@ void usage() {
       "  --headless      no window (the default; this build has no window)\n"
       "  --realtime      pace to the wall clock (default: as fast as possible)\n"
       "  --no-render     no camera frames (physics and timing only)\n"
+      "  --no-shadows    the sun casts no shadows (renders about twice as fast)\n"
       "  --seed S        noise seed (default 1): same seed, same run, same log\n"
       "  --duration S    simulated seconds (default: the scenario's)\n");
 }
@@ -49,6 +51,7 @@ static int runSim(int argc, char** argv) {
   std::string scenario_name, console_spec, tm, col, spec_path;
   sim::SimOptions o;
   double duration = -1;
+  bool no_shadows = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&](const char* what) -> std::string {
@@ -63,6 +66,7 @@ static int runSim(int argc, char** argv) {
     else if (a == "--headless") {}
     else if (a == "--realtime") o.realtime = true;
     else if (a == "--no-render") o.render = false;
+    else if (a == "--no-shadows") no_shadows = true;
     else if (a == "--console") console_spec = value("--console");
     else if (a == "--seed") o.seed = std::strtoull(value("--seed").c_str(), nullptr, 10);
     else if (a == "--duration") duration = std::atof(value("--duration").c_str());
@@ -89,6 +93,7 @@ static int runSim(int argc, char** argv) {
   try {
     sim::Scenario scenario = sim::loadScenario(scenario_name);
     if (duration > 0) scenario.duration_s = duration;
+    if (no_shadows) scenario.world.light.shadows = false;
     o.scripted_console = console_spec.empty();
     sim::Simulation s(scenario, o);
     sim::StackOptions so;
@@ -114,7 +119,13 @@ static int runSim(int argc, char** argv) {
     if (!scenario.drive.empty()) s.setWalkSource(nullptr);   // the scenario's script moves the body
     s.wire(std::string(HAKOBU_SOURCE_DIR) + "/MS/OPEN-R/MW/CONF/CONNECT.CFG");
     s.start();
+    auto cpu = [] {
+      timespec t;
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+      return t.tv_sec + t.tv_nsec * 1e-9;
+    };
     auto wall0 = std::chrono::steady_clock::now();
+    double cpu0 = cpu();
     bool requested = false;
     while (s.timeS() < scenario.duration_s) {
       s.advance(0.1);
@@ -126,11 +137,15 @@ static int runSim(int argc, char** argv) {
       if (requested && s.requestDone()) break;
     }
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    double cpu_s = cpu() - cpu0;
     s.finish();
     const sim::SimStats& st = s.stats();
     msg::GroundTruth g = s.truth();
-    std::printf("scenario %s: %.1f s simulated in %.2f s wall (%.1fx real time)\n", scenario.name.c_str(),
-                s.timeS(), wall, s.timeS() / std::max(wall, 1e-9));
+    std::printf("scenario %s: %.1f s simulated in %.2f s wall (%.1fx real time), %.2f s CPU (%.1fx real time per CPU second)\n",
+                scenario.name.c_str(), s.timeS(), wall, s.timeS() / std::max(wall, 1e-9), cpu_s,
+                s.timeS() / std::max(cpu_s, 1e-9));
+    std::printf("wall time in rendering %.2f s (%.2f ms per frame), in motion frames %.2f s\n", st.render_wall_s,
+                st.camera_frames ? 1e3 * st.render_wall_s / st.camera_frames : 0.0, st.physics_wall_s);
     std::printf("frames: %llu motion, %llu sensor, %llu camera rendered, %llu dropped by faults\n",
                 static_cast<unsigned long long>(st.motion_frames), static_cast<unsigned long long>(st.sensor_frames),
                 static_cast<unsigned long long>(st.camera_frames), static_cast<unsigned long long>(st.camera_dropped));

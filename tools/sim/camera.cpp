@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 
 #include "tools/sim/robot_geometry.h"
@@ -34,6 +35,12 @@ void borderExtent(double& max_x, double& max_y) {
   }
   max_x *= 1.03;
   max_y *= 1.03;
+}
+
+double threadCpuS() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + t.tv_nsec * 1e-9;
 }
 
 inline std::uint8_t clamp8(double v) {
@@ -101,9 +108,10 @@ struct Camera::Impl {
   std::vector<float> corner;     // r^4 corner weight per pixel
 };
 
-Camera::Camera(World& world, const CameraEffects& fx, std::uint64_t seed, double supersample)
+Camera::Camera(World& world, const CameraEffects& fx, std::uint64_t seed, double supersample, int samples_per_axis)
     : impl_(new Impl), world_(world), fx_(fx), rng_(seed * 0x9E3779B97F4A7C15ull + 1) {
   Impl& im = *impl_;
+  im.ss = std::max(1, std::min(4, samples_per_axis));
   im.size = renderSizeFor(supersample);
   mjModel* m = world.model();
   if (m->vis.global.offwidth < im.size.width || m->vis.global.offheight < im.size.height)
@@ -182,7 +190,8 @@ Camera::~Camera() {
 
 const std::vector<std::uint8_t>& Camera::renderRgb() {
   Impl& im = *impl_;
-  if (!OSMesaMakeCurrent(im.ctx, im.dummy.data(), GL_UNSIGNED_BYTE, 64, 64))
+  double t0 = threadCpuS();
+  if (OSMesaGetCurrentContext() != im.ctx && !OSMesaMakeCurrent(im.ctx, im.dummy.data(), GL_UNSIGNED_BYTE, 64, 64))
     throw std::runtime_error("OSMesa: cannot make the context current");
   mjModel* m = world_.model();
   mjData* d = world_.data();
@@ -192,6 +201,8 @@ const std::vector<std::uint8_t>& Camera::renderRgb() {
   mjv_updateScene(m, d, &im.opt, nullptr, &im.cam, mjCAT_ALL, &im.scn);
   mjr_render(vp, &im.scn, &im.con);
   mjr_readPixels(im.raw.data(), nullptr, vp, &im.con);
+  double t1 = threadCpuS();
+  render_cpu_s_ += t1 - t0;
 
   const int W = im.size.width;
   const std::uint8_t* raw = im.raw.data();
@@ -212,11 +223,13 @@ const std::vector<std::uint8_t>& Camera::renderRgb() {
     }
     for (int c = 0; c < 3; ++c) rgb_[static_cast<std::size_t>(p) * 3 + c] = static_cast<std::uint8_t>((acc[c] / n + 32768) >> 16);
   }
+  remap_cpu_s_ += threadCpuS() - t1;
   return rgb_;
 }
 
 void Camera::capture(msg::CameraFrame& out, std::uint32_t frame_number, std::uint64_t timestamp_us) {
   renderRgb();
+  double t0 = threadCpuS();
   out.frame_number = frame_number;
   out.reserved = 0;
   out.timestamp_us = timestamp_us;
@@ -247,18 +260,11 @@ void Camera::capture(msg::CameraFrame& out, std::uint32_t frame_number, std::uin
       cbb[u] = clamp8(cb);
     }
     // No detail finer than layer H is rendered: the high-frequency Y
-    // sub-bands carry only their noise around the 128 offset.
-    std::uint8_t* lh = out.band(ers7::kBandYLH, v);
-    std::uint8_t* hl = out.band(ers7::kBandYHL, v);
-    std::uint8_t* hh = out.band(ers7::kBandYHH, v);
-    for (int u = 0; u < kW; ++u) {
-      std::uint64_t rnd = next();
-      lh[u] = clamp8(128.0 + 0.5 * fx_.noise_y * g[rnd & gmask]);
-      hl[u] = clamp8(128.0 + 0.5 * fx_.noise_y * g[(rnd >> 16) & gmask]);
-      hh[u] = clamp8(128.0 + 0.5 * fx_.noise_y * g[(rnd >> 32) & gmask]);
-    }
+    // sub-bands are flat at their 128 offset.
+    std::memset(out.band(ers7::kBandYLH, v), 128, 3 * ers7::kImageWidth);
   }
   rng_ = s;
+  remap_cpu_s_ += threadCpuS() - t0;
 }
 
 }  // namespace hakobu::sim

@@ -41,7 +41,7 @@ class Camera {
  public:
   // `world` must have been built with spec.render_width/height >= the size
   // renderSizeFor(supersample) gives.  One OSMesa context per camera.
-  Camera(World& world, const CameraEffects& fx, std::uint64_t seed, double supersample = 1.5);
+  Camera(World& world, const CameraEffects& fx, std::uint64_t seed, double supersample = 1.5, int samples_per_axis = 1);
   ~Camera();
   Camera(const Camera&) = delete;
   Camera& operator=(const Camera&) = delete;
@@ -52,6 +52,10 @@ class Camera {
   // Renders, applies the effects and converts to the band layout.
   void capture(msg::CameraFrame& out, std::uint32_t frame_number, std::uint64_t timestamp_us);
   void setEffects(const CameraEffects& fx) { fx_ = fx; }
+  // CPU seconds spent so far: MuJoCo/OSMesa rendering and read-back, and the
+  // remap with the camera effects.
+  double renderCpuS() const { return render_cpu_s_; }
+  double remapCpuS() const { return remap_cpu_s_; }
 
  private:
   struct Impl;
@@ -60,6 +64,7 @@ class Camera {
   CameraEffects fx_;
   std::uint64_t rng_;
   std::vector<std::uint8_t> rgb_;    // 208x160x3 after remap
+  double render_cpu_s_ = 0, remap_cpu_s_ = 0;
 };
 
 // Sony's conversion (ERS7.md): R = Y + Cr', G = Y - 0.51 Cr' - 0.19 Cb', B = Y + Cb'.

@@ -83,7 +83,7 @@ std::string makeMjcf(const WorldSpec& spec) {
     << "<visual>\n"
     << "<global offwidth=\"" << std::max(spec.render_width, 64) << "\" offheight=\""
     << std::max(spec.render_height, 64) << "\"/>\n"
-    << "<quality shadowsize=\"" << (spec.light.shadows ? 512 : 0) << "\" offsamples=\"0\" numslices=\"12\" numstacks=\"6\" numquads=\"1\"/>\n"
+    << "<quality shadowsize=\"" << (spec.light.shadows ? spec.light.shadow_map_px : 0) << "\" offsamples=\"0\" numslices=\"12\" numstacks=\"6\" numquads=\"1\"/>\n"
     << "<map znear=\"0.05\" zfar=\"14\" shadowclip=\"0.7\" shadowscale=\"0.6\"/>\n"
     << "<headlight active=\"0\" ambient=\"0 0 0\" diffuse=\"0 0 0\" specular=\"0 0 0\"/>\n"
     << "</visual>\n";

@@ -63,7 +63,7 @@ struct SimOptions {
   std::string log_path;            // empty: no log
   int log_frames_every = 1;        // log every Nth camera frame (1: all)
   std::string walkcal_dir;         // empty: HAKOBU_SHARED_DATA/ers7/walkcal if present, else built-in
-  double supersample = 1.5;        // render resolution relative to 208x160
+  double supersample = 1.25;       // render resolution relative to 208x160 (one sample per pixel)
   bool scripted_console = true;    // add an object named Console that sends the request
 };
 

@@ -51,6 +51,7 @@ struct Lighting {
   double sun_intensity = 0.65;
   double ambient = 0.35;
   bool shadows = true;
+  int shadow_map_px = 512;          // shadow map size (render time grows with it)
 };
 
 struct WorldSpec {
