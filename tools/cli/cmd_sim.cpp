@@ -24,7 +24,7 @@ void usage() {
       "usage: hakobu sim --scenario NAME|FILE [--log OUT.hlog] [--headless] [--realtime]\n"
       "                  [--console 127.0.0.1:PORT] [--seed S] [--duration S] [--no-render] [--no-shadows]\n"
       "                  [--log-frames-every N] [--walkcal DIR] [--tm FILE --col FILE]\n"
-      "                  [--target-spec FILE] [--list]\n\n"
+      "                  [--target-spec FILE] [--list] [--fit]\n\n"
       "Runs a scenario (tools/sim/scenarios/NAME.json, or a JSON file) in the MuJoCo world:\n"
       "the simulated OVirtualRobotComm delivers camera frames every 33.4 ms and sensor frames\n"
       "every 32 ms and plays the locomotion object's effector commands every 8 ms, all wired\n"
@@ -75,7 +75,19 @@ static int runSim(int argc, char** argv) {
     else if (a == "--tm") tm = value("--tm");
     else if (a == "--col") col = value("--col");
     else if (a == "--target-spec") spec_path = value("--target-spec");
-    else if (a == "--list") {
+    else if (a == "--fit") {
+      // The kinematic walk's response and error, fitted to walkcal.
+      sim::WalkFit f = o.walkcal_dir.empty() ? sim::fitWalkcal(std::string(HAKOBU_SHARED_DATA) + "/ers7/walkcal")
+                                             : sim::fitWalkcal(o.walkcal_dir);
+      const char* axes[3] = {"forward mm/s", "strafe mm/s", "turn rad/s"};
+      std::printf("walk response fitted to %s (%zu samples)\n", f.source.c_str(), f.samples);
+      std::printf("%-13s %5s %22s %18s %10s %14s\n", "axis", "rows", "rms commanded-measured", "rms after the fit",
+                  "max after", "sim error rms");
+      for (int k = 0; k < 3; ++k)
+        std::printf("%-13s %5zu %22.3f %18.3f %10.3f %14.3f\n", axes[k], f.report.rows[k],
+                    f.report.rms_uncalibrated[k], f.report.rms_calibrated[k], f.report.max_calibrated[k], f.sigma[k]);
+      return 0;
+    } else if (a == "--list") {
       for (const auto& n : sim::scenarioNames()) {
         sim::Scenario s = sim::loadScenario(n);
         std::printf("%-14s %s\n", n.c_str(), s.description.c_str());
