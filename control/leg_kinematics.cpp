@@ -103,7 +103,7 @@ LegAngles nearestReachable(Leg leg, const Eigen::Vector3d& p, const LegAngles* s
     if (e < best_err) { best_err = e; best = s; }
   };
   for (int i = 0; i < num_seeds; ++i) consider(seeds[i]);
-  constexpr int kGrid = 5;
+  constexpr int kGrid = 4;
   for (int i = 0; i < kGrid; ++i)
     for (int j = 0; j < kGrid; ++j)
       for (int k = 0; k < kGrid; ++k) {
@@ -211,8 +211,22 @@ static LegIkResult solveLeg(Leg leg, const Eigen::Vector3d& paw_body, const LegA
     int ns = 0;
     seeds[ns++] = seed;
     for (int i = 0; i < n; ++i) seeds[ns++] = cand[i];
+    const int first_stretched = ns;
     if (n == 0) ns += solveCandidates(leg, paw_body, true, seeds + ns);
-    r.angles = nearestReachable(leg, paw_body, seeds, ns);
+    // Out of reach by distance alone: the reachable paw positions lie between
+    // two spheres about the shoulder, so a stretched (or folded) pose within
+    // the limits whose paw lies on the shoulder-to-point line is the nearest.
+    const Eigen::Vector3d shoulder = bodyFromLegLink(leg, LegAngles{}, 1).translation();
+    const Eigen::Vector3d dir = paw_body - shoulder;
+    double best_radial = 1e300;
+    for (int i = first_stretched; i < ns; ++i) {
+      if (!legWithinLimits(leg, seeds[i], kLimitTol) || !(dir.norm() > 1e-6)) continue;
+      const Eigen::Vector3d q = pawInBody(leg, seeds[i]) - shoulder;
+      if (q.cross(dir).norm() > 1e-9 * q.norm() * dir.norm() || q.dot(dir) <= 0.0) continue;
+      const double d = jointDistance(seeds[i], seed);
+      if (d < best_radial) { best_radial = d; r.angles = clampLeg(leg, seeds[i]); }
+    }
+    if (best_radial == 1e300) r.angles = nearestReachable(leg, paw_body, seeds, ns);
   }
   r.error_mm = (pawInBody(leg, r.angles) - paw_body).norm();
   return r;

@@ -12,9 +12,10 @@
 // and limits: hal/ers7/robot.h.  At all-zero angles the front paws are at
 // (69.0, +-67.2, -139.5) and the rear paws at (-55.5, +-67.2, -137.2).
 //
-// Robot-side: no heap, no exceptions; each function is a handful of
-// transcendental calls (legIk's fallback search for unreachable points a few
-// hundred).
+// Robot-side: no heap, no exceptions.  Costs on the host (x86, -O2): pawInBody
+// 0.6 us, legIk 6 us when reachable; when not, up to ~0.2 ms (a search for the
+// nearest reachable pose; tens of times more on the ERS-7's MIPS), except
+// points merely too far, answered exactly by stretching the leg.
 #pragma once
 
 #include <cstdint>
