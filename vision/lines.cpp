@@ -20,6 +20,16 @@ inline void clipLinear(std::int64_t a, std::int64_t b, std::int64_t lo, std::int
     if (a < lo || a > hi) xb = xa - 1;
     return;
   }
+  if (xa > xb) return;
+  // Most runs lie wholly inside or outside: no division (64-bit division is
+  // a library call on the R7000).
+  const std::int64_t va = a + b * xa, vb = a + b * xb;
+  const std::int64_t vmin = va < vb ? va : vb, vmax = va < vb ? vb : va;
+  if (vmin >= lo && vmax <= hi) return;
+  if (vmax < lo || vmin > hi) {
+    xb = xa - 1;
+    return;
+  }
   std::int64_t from, to;
   if (b > 0) {
     from = ceilDiv(lo - a, b);
@@ -277,10 +287,16 @@ void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t 
   const HoughDirs& dirs = houghDirs();
   const std::int32_t ox = (g.x_min + g.x_max + 1) * 128, oy = (g.y_min + g.y_max + 1) * 128;
   const int half = LineBuffers::kRhoBins / 2;
+  // Only the bins the region can reach: +-(half its bounding box diagonal).
+  const std::int32_t bw = g.x_max - g.x_min + 1, bh = g.y_max - g.y_min + 1;
+  std::int32_t reach = static_cast<std::int32_t>(fx::isqrt64(std::uint64_t(bw * bw + bh * bh))) / 2 + 2;
+  if (reach > half - 1) reach = half - 1;
+  const int bin_lo = half - reach, bin_hi = half + reach;   // inclusive
   LinePiece used[8];
   int num_used = 0;
   for (int iter = 0; iter < prm.max_peel && num_used < 8; ++iter) {
-    std::memset(out.hough, 0, sizeof out.hough);
+    for (int k = 0; k < LineBuffers::kAngles; ++k)
+      std::memset(&out.hough[k][bin_lo], 0, sizeof(out.hough[0][0]) * static_cast<std::size_t>(bin_hi - bin_lo + 1));
     std::uint32_t samples = 0;
     for (std::uint16_t i = g.first_run; i != Run::kNone; i = seg.runs[i].next) {
       const Run& r = seg.runs[i];
@@ -295,7 +311,7 @@ void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t 
         for (int k = 0; k < LineBuffers::kAngles; ++k) {
           const std::int32_t rho = (dx * dirs.c[k] + dy * dirs.s[k]) >> 20;   // px
           const int bin = rho + half;
-          if (bin >= 0 && bin < LineBuffers::kRhoBins && out.hough[k][bin] < 0xFFFF) ++out.hough[k][bin];
+          if (bin >= bin_lo && bin <= bin_hi && out.hough[k][bin] < 0xFFFF) ++out.hough[k][bin];
         }
       }
     }
@@ -304,7 +320,7 @@ void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t 
     int bk = 0, bb = 0;
     std::uint32_t best = 0;
     for (int k = 0; k < LineBuffers::kAngles; ++k)
-      for (int b = 0; b < LineBuffers::kRhoBins; ++b)
+      for (int b = bin_lo; b <= bin_hi; ++b)
         if (out.hough[k][b] > best) {
           best = out.hough[k][b];
           bk = k;
@@ -312,8 +328,8 @@ void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t 
         }
     if (best < (need > 4 ? need : 4)) break;
     int b0 = bb, b1 = bb;
-    while (b0 > 0 && out.hough[bk][b0 - 1] * 2 >= best) --b0;
-    while (b1 + 1 < LineBuffers::kRhoBins && out.hough[bk][b1 + 1] * 2 >= best) ++b1;
+    while (b0 > bin_lo && out.hough[bk][b0 - 1] * 2 >= best) --b0;
+    while (b1 < bin_hi && out.hough[bk][b1 + 1] * 2 >= best) ++b1;
     LinePiece band;
     std::memset(&band, 0, sizeof band);
     band.region = ri;
@@ -521,6 +537,9 @@ void extractLines(const SegmentBuffers& seg, const ColorTable& table, const Line
     for (std::uint16_t ri = seg.first_of_color[c]; ri != Run::kNone; ri = seg.regions[ri].next_of_color) {
       const Region& g = seg.regions[ri];
       if (g.area < min_area || g.area > prm.max_region_pixels) continue;
+      // Too small in both directions to hold a segment of min_length.
+      const std::int32_t span = (g.x_max - g.x_min > g.y_max - g.y_min ? g.x_max - g.x_min : g.y_max - g.y_min) + 1;
+      if (span * 256 < prm.min_length_q8) continue;
       // One bar?  Long, thin and filled by its moments.
       LinePiece* p = newPiece(out, ri, g.color);
       if (!p) break;
@@ -538,7 +557,12 @@ void extractLines(const SegmentBuffers& seg, const ColorTable& table, const Line
         if (!finishPiece(seg, prm, *p)) --out.num_pieces;
       } else {
         --out.num_pieces;
-        peelRegion(seg, prm, ri, out);
+        // Lines that cross or meet fill little of their bounding box; a
+        // region filling more is a surface or blob: not split (cost).
+        const std::uint32_t box = std::uint32_t(g.x_max - g.x_min + 1) * std::uint32_t(g.y_max - g.y_min + 1);
+        if (g.area * 100 <= box * prm.max_peel_fill_percent && g.area <= prm.max_peel_pixels &&
+            g.area >= prm.min_peel_pixels)
+          peelRegion(seg, prm, ri, out);
       }
     }
   }

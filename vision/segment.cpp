@@ -53,6 +53,38 @@ YuvView planarView(const std::uint8_t* y, const std::uint8_t* u, const std::uint
   return r;
 }
 
+namespace {
+
+bool littleEndian() {
+  const std::uint32_t one = 1;
+  std::uint8_t b;
+  std::memcpy(&b, &one, 1);
+  return b == 1;
+}
+
+inline std::uint32_t load32(const std::uint8_t* p) {
+  std::uint32_t w;
+  std::memcpy(&w, p, 4);
+  return w;
+}
+
+// Four pixels from one word of each plane (little-endian byte order): the
+// table index ((Y >> 4) << 12) | ((U >> 2) << 6) | (V >> 2) by shifts and
+// masks, three loads instead of twelve.
+inline void classify4(const std::uint8_t* cells, std::uint32_t wy, std::uint32_t wu, std::uint32_t wv,
+                      std::uint8_t* dst) {
+  dst[0] = cells[((wy & 0xF0u) << 8) | ((wu & 0xFCu) << 4) | ((wv & 0xFCu) >> 2)];
+  dst[1] = cells[(wy & 0xF000u) | ((wu >> 4) & 0xFC0u) | ((wv >> 10) & 0x3Fu)];
+  dst[2] = cells[((wy >> 8) & 0xF000u) | ((wu >> 12) & 0xFC0u) | ((wv >> 18) & 0x3Fu)];
+  dst[3] = cells[((wy >> 16) & 0xF000u) | ((wu >> 20) & 0xFC0u) | (wv >> 26)];
+}
+
+inline std::uint8_t classify1(const std::uint8_t* cells, std::uint8_t y, std::uint8_t u, std::uint8_t v) {
+  return cells[((std::uint32_t(y) & 0xF0u) << 8) | ((std::uint32_t(u) & 0xFCu) << 4) | (std::uint32_t(v) >> 2)];
+}
+
+}  // namespace
+
 bool classify(const ColorTable& table, const YuvView& im, SegmentBuffers& out) {
   if (im.width <= 0 || im.height <= 0 || im.width > SegmentBuffers::kMaxWidth ||
       im.height > SegmentBuffers::kMaxHeight)
@@ -62,23 +94,15 @@ bool classify(const ColorTable& table, const YuvView& im, SegmentBuffers& out) {
   const std::uint8_t* cells = table.cells();
   std::uint8_t* dst = out.classes;
   const int w = im.width;
+  const bool words = littleEndian();
   for (int y = 0; y < im.height; ++y) {
     const std::uint8_t* py = im.y + y * im.stride_y;
     const std::uint8_t* pu = im.u + y * im.stride_u;
     const std::uint8_t* pv = im.v + y * im.stride_v;
     int x = 0;
-    for (; x + 2 <= w; x += 2) {
-      const std::uint32_t i0 = ((std::uint32_t(py[x]) & 0xF0u) << 8) |
-                               ((std::uint32_t(pu[x]) & 0xFCu) << 4) | (std::uint32_t(pv[x]) >> 2);
-      const std::uint32_t i1 = ((std::uint32_t(py[x + 1]) & 0xF0u) << 8) |
-                               ((std::uint32_t(pu[x + 1]) & 0xFCu) << 4) |
-                               (std::uint32_t(pv[x + 1]) >> 2);
-      dst[x] = cells[i0];
-      dst[x + 1] = cells[i1];
-    }
-    for (; x < w; ++x)
-      dst[x] = cells[((std::uint32_t(py[x]) & 0xF0u) << 8) | ((std::uint32_t(pu[x]) & 0xFCu) << 4) |
-                     (std::uint32_t(pv[x]) >> 2)];
+    if (words)
+      for (; x + 4 <= w; x += 4) classify4(cells, load32(py + x), load32(pu + x), load32(pv + x), dst + x);
+    for (; x < w; ++x) dst[x] = classify1(cells, py[x], pu[x], pv[x]);
     dst += w;
   }
   return true;
@@ -96,6 +120,12 @@ void encodeRuns(SegmentBuffers& buf) {
       const std::uint8_t c = row[x];
       const int start = x;
       ++x;
+      // Up to a word boundary byte by byte, then four equal bytes at a time.
+      while (x < w && (x & 3) != 0 && row[x] == c) ++x;
+      if ((x & 3) == 0) {
+        const std::uint32_t all = 0x01010101u * c;
+        while (x + 4 <= w && load32(row + x) == all) x += 4;
+      }
       while (x < w && row[x] == c) ++x;
       if (c == 0) continue;
       if (n >= SegmentBuffers::kMaxRuns) {

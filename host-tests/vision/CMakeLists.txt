@@ -16,3 +16,16 @@ endif()
 if(TARGET hakobu_imageio)
   hakobu_host_test(vision_real_test SOURCES real_frames_test.cpp DEPS hakobu_vision hakobu_imageio)
 endif()
+
+# The pipeline for instruction counting under qemu (make bench, tools/bench/vision.sh).
+add_executable(bench_vision_insns bench_vision_insns.cpp render.cpp)
+target_compile_options(bench_vision_insns PRIVATE ${HAKOBU_WARNINGS})
+target_link_libraries(bench_vision_insns PRIVATE hakobu_vision)
+
+# The host side of the vision benchmark: OpenCV reference, timing, accuracy.
+if(TARGET hakobu_imageio)
+  add_executable(bench_vision_opencv bench_vision_opencv.cpp render.cpp)
+  target_compile_options(bench_vision_opencv PRIVATE ${HAKOBU_WARNINGS})
+  target_compile_definitions(bench_vision_opencv PRIVATE HAKOBU_SHARED_DATA="${HAKOBU_SHARED_DATA}")
+  target_link_libraries(bench_vision_opencv PRIVATE hakobu_vision hakobu_imageio)
+endif()

@@ -40,10 +40,13 @@ struct Rig {
 
 double px(std::int32_t q8) { return q8 / 256.0; }
 
+// Either way round: a near-vertical line's "smaller x" end may flip with noise.
 double endError(const Line& l, const TruthLine& t) {
   const double e1 = std::hypot(px(l.x1_q8) - t.x1, px(l.y1_q8) - t.y1);
   const double e2 = std::hypot(px(l.x2_q8) - t.x2, px(l.y2_q8) - t.y2);
-  return std::max(e1, e2);
+  const double f1 = std::hypot(px(l.x2_q8) - t.x1, px(l.y2_q8) - t.y1);
+  const double f2 = std::hypot(px(l.x1_q8) - t.x2, px(l.y1_q8) - t.y2);
+  return std::min(std::max(e1, e2), std::max(f1, f2));
 }
 
 // The detected line of the truth's colour whose ends are nearest.
@@ -74,17 +77,6 @@ std::string describe(const LineBuffers& b) {
   return s;
 }
 
-// Every truth end at least 3 px inside the image (else the test is about the border).
-bool allInside(const Scene& s) {
-  for (const TruthLine& t : s.truth)
-    for (double v : {t.x1, t.x2})
-      if (v < 3 || v > ers7::kImageWidth - 3) return false;
-  for (const TruthLine& t : s.truth)
-    for (double v : {t.y1, t.y2})
-      if (v < 3 || v > ers7::kImageHeight - 3) return false;
-  return true;
-}
-
 }  // namespace
 
 TEST(FixedMath, AtanSinCosSqrt) {
@@ -111,7 +103,7 @@ TEST(Lines, BoxTopEndpointsWithinOnePixelClean) {
   for (double sc : scales)
     for (double an : angles) {
       const Scene s = vtest::boxScene(104, 80, sc, an);
-      if (!allInside(s)) continue;
+      if (!vtest::allInside(s, 3)) continue;
       ++tested;
       rig->run(s, 0);
       for (const TruthLine& t : s.truth) {
@@ -143,7 +135,7 @@ TEST(Lines, BoxTopEndpointsWithinTwoPixelsNoisy) {
   for (double sc : scales)
     for (double an : angles) {
       const Scene s = vtest::boxScene(100, 82, sc, an);
-      ASSERT_TRUE(allInside(s));
+      ASSERT_TRUE(vtest::allInside(s, 3));
       rig->run(s, 24, seed++);
       for (const TruthLine& t : s.truth) {
         const Line* l = match(rig->lines, t);

@@ -145,6 +145,30 @@ Scene boxScene(double cx, double cy, double scale, double angle) {
   return s;
 }
 
+bool allInside(const Scene& s, double margin) {
+  for (const TruthLine& t : s.truth) {
+    if (t.x1 < margin || t.x2 < margin || t.x1 > ers7::kImageWidth - margin || t.x2 > ers7::kImageWidth - margin)
+      return false;
+    if (t.y1 < margin || t.y2 < margin || t.y1 > ers7::kImageHeight - margin || t.y2 > ers7::kImageHeight - margin)
+      return false;
+  }
+  return true;
+}
+
+std::vector<BenchFrame> benchFrames() {
+  std::vector<BenchFrame> out;
+  const double scales[] = {0.6, 0.8, 1.0, 1.25, 1.5};
+  const double angles[] = {0.0, 0.45, -0.9, 1.3, 2.2};
+  std::uint32_t seed = 100;
+  for (double sc : scales)
+    for (double an : angles) {
+      Scene s = boxScene(104 + 6 * an, 80 - 4 * an, sc, an);
+      if (!allInside(s, 3)) continue;
+      out.push_back({s, 16, seed++});
+    }
+  return out;
+}
+
 namespace {
 bool inside(const Polygon& p, double x, double y) {
   int pos = 0, neg = 0;

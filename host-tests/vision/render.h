@@ -57,6 +57,17 @@ double cosApprox(double a);
 // three lines of the design: front (pink), back (blue), width-wise (orange).
 Scene boxScene(double cx, double cy, double scale, double angle);
 
+// The synthetic frames of the benchmark: box tops at several distances
+// (scales) and angles, every line end inside the image, with noise.
+struct BenchFrame {
+  Scene scene;
+  int noise;
+  std::uint32_t seed;
+};
+std::vector<BenchFrame> benchFrames();
+// Every truth end at least `margin` px inside the image.
+bool allInside(const Scene& s, double margin);
+
 // Renders into the 208x160 band layout (bands: ers7::kFrameBytes bytes).
 // noise: amplitude of the per-sample noise (levels, 0 for none).
 void render(const Scene& s, int noise, std::uint32_t seed, std::uint8_t* bands);
