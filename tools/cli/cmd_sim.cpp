@@ -12,6 +12,8 @@
 #include "firmware/locomotion/LocomotionObject.h"
 #include "hal/host/tcp_console.h"
 #include "tools/cli/command.h"
+#include "tools/imageio/imageio.h"
+#include "tools/sim/robot_geometry.h"
 #include "tools/sim/simulation.h"
 #include "tools/sim/stack.h"
 
@@ -24,7 +26,8 @@ void usage() {
       "usage: hakobu sim --scenario NAME|FILE [--log OUT.hlog] [--headless] [--realtime]\n"
       "                  [--console 127.0.0.1:PORT] [--seed S] [--duration S] [--no-render] [--no-shadows]\n"
       "                  [--log-frames-every N] [--walkcal DIR] [--tm FILE --col FILE]\n"
-      "                  [--target-spec FILE] [--list] [--fit]\n\n"
+      "                  [--target-spec FILE] [--list] [--fit]\n"
+      "                  [--side-by-side OUT.png [--real FRAME.yuv.png]]\n\n"
       "Runs a scenario (tools/sim/scenarios/NAME.json, or a JSON file) in the MuJoCo world:\n"
       "the simulated OVirtualRobotComm delivers camera frames every 33.4 ms and sensor frames\n"
       "every 32 ms and plays the locomotion object's effector commands every 8 ms, all wired\n"
@@ -52,6 +55,7 @@ static int runSim(int argc, char** argv) {
   sim::SimOptions o;
   double duration = -1;
   bool no_shadows = false;
+  std::string side_by_side, real_frame = std::string(HAKOBU_SHARED_DATA) + "/ers7/frames/frame3.yuv.png";
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&](const char* what) -> std::string {
@@ -75,6 +79,8 @@ static int runSim(int argc, char** argv) {
     else if (a == "--tm") tm = value("--tm");
     else if (a == "--col") col = value("--col");
     else if (a == "--target-spec") spec_path = value("--target-spec");
+    else if (a == "--side-by-side") side_by_side = value("--side-by-side");
+    else if (a == "--real") real_frame = value("--real");
     else if (a == "--fit") {
       // The kinematic walk's response and error, fitted to walkcal.
       sim::WalkFit f = o.walkcal_dir.empty() ? sim::fitWalkcal(std::string(HAKOBU_SHARED_DATA) + "/ers7/walkcal")
@@ -107,6 +113,52 @@ static int runSim(int argc, char** argv) {
     if (duration > 0) scenario.duration_s = duration;
     if (no_shadows) scenario.world.light.shadows = false;
     o.scripted_console = console_spec.empty();
+    if (!side_by_side.empty()) {
+      // One rendered frame (the scenario's start) beside a real ERS-7 frame,
+      // both shown through the same BT.601 view of their YUV.
+      sim::WorldSpec spec = scenario.world;
+      sim::RenderSize rs = sim::renderSizeFor(o.supersample);
+      spec.render_width = rs.width;
+      spec.render_height = rs.height;
+      sim::World w(spec);
+      double j[ers7::kNumJoints] = {scenario.head_rad[0], scenario.head_rad[1], scenario.head_rad[2]};
+      for (int i = 0; i < 12; ++i) j[3 + i] = sim::kDefaultStanceRad[i];
+      w.placeRobot(scenario.robot_start, j);
+      w.step();
+      sim::Camera cam(w, scenario.camera, o.seed, o.supersample);
+      std::unique_ptr<msg::CameraFrame> f(new msg::CameraFrame());
+      cam.capture(*f, 0, 0);
+      imageio::YuvImage yuv;
+      imageio::fromBands(f->data, yuv);
+      imageio::RgbImage left = imageio::toRgb(yuv);
+      imageio::RgbImage out;
+      const int gap = 8;
+      imageio::YuvImage real;
+      std::string err;
+      bool have_real = imageio::readYuvPng(real_frame, real, err);
+      imageio::RgbImage right = have_real ? imageio::toRgb(real) : imageio::RgbImage();
+      out.resize(left.width + (have_real ? gap + right.width : 0), std::max(left.height, have_real ? right.height : 0));
+      for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+          std::uint8_t* p = out.at(x, y);
+          p[0] = p[1] = p[2] = 255;
+          const imageio::RgbImage* src = nullptr;
+          int sx = x;
+          if (x < left.width) src = &left;
+          else if (have_real && x >= left.width + gap) { src = &right; sx = x - left.width - gap; }
+          if (src && y < src->height) {
+            const std::uint8_t* q = src->at(sx, y);
+            p[0] = q[0]; p[1] = q[1]; p[2] = q[2];
+          }
+        }
+      if (!imageio::writeRgbPng(side_by_side, out, err)) {
+        std::fprintf(stderr, "hakobu sim: %s\n", err.c_str());
+        return 1;
+      }
+      std::printf("%s: simulated frame (left)%s\n", side_by_side.c_str(),
+                  have_real ? (" beside " + real_frame + " (right)").c_str() : " (no real frame found)");
+      return 0;
+    }
     sim::Simulation s(scenario, o);
     sim::StackOptions so;
     so.tm_path = tm;

@@ -69,7 +69,7 @@ Rgb tapeColour(const std::string& n) {
   if (n == "blue") return {0.28, 0.31, 0.80};
   if (n == "yellow") return {0.70, 0.58, 0.21};
   if (n == "orange") return {0.85, 0.36, 0.08};
-  if (n == "green") return {0.10, 0.55, 0.135};
+  if (n == "green") return {0.16, 0.28, 0.165};
   throw std::runtime_error("unknown tape colour \"" + n + "\" (pink, blue, yellow, orange, green)");
 }
 

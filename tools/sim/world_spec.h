@@ -57,7 +57,7 @@ struct Lighting {
 struct WorldSpec {
   BoxSpec box;
   bool has_box = true;
-  Rgb carpet{0.10, 0.55, 0.135};   // "green" in the real table
+  Rgb carpet{0.16, 0.28, 0.165};   // dark, muted like the real carpet; "green" in the real table
   Lighting light;
   std::vector<Marker> markers;
   bool legged = false;            // free-floating body driven by leg actuators
