@@ -4,20 +4,30 @@ namespace hakobu::console {
 
 ConsoleObject::ConsoleObject() : hal::Object(kName) {
   console_.setRequestSink(this);
+  console_.setLogControl(&recorder_);
   console_.watch(this);
 }
 
+bool ConsoleObject::send(const msg::PilotRequest& r) {
+  const bool ok = request_.send(r);
+  if (ok) recorder_.record(nowUs(), r);
+  return ok;
+}
+
 void ConsoleObject::onLines(const msg::LineSet& m) {
+  recorder_.record(m.timestamp_us, m);
   console_.onLines(m);
   lines_.assertReady();
 }
 
 void ConsoleObject::onTarget(const msg::TargetModel& m) {
+  recorder_.record(m.timestamp_us, m);
   console_.onTarget(m);
   target_.assertReady();
 }
 
 void ConsoleObject::onEvent(const msg::PilotEvent& m) {
+  recorder_.record(m.timestamp_us, m);
   console_.onEvent(m);
   event_.assertReady();
 }

@@ -7,10 +7,12 @@
 //
 // The transport (hal/host/tcp_console on the host, hal/openr's ANT server on
 // the robot) talks to sessions(); commands become PilotRequests on Request,
-// and status/model/seg read what the observers last received.
+// and status/model/seg read what the observers last received.  `log
+// start` records what the observers get and the requests sent (Recorder).
 #pragma once
 
 #include "firmware/console/console.h"
+#include "firmware/console/recorder.h"
 #include "hal/object.h"
 
 namespace hakobu::console {
@@ -22,9 +24,10 @@ class ConsoleObject : public hal::Object, private RequestSink {
 
   Sessions& sessions() { return console_; }
   Console& console() { return console_; }
+  Recorder& recorder() { return recorder_; }   // `log start|stop`
 
  private:
-  bool send(const msg::PilotRequest& r) override { return request_.send(r); }
+  bool send(const msg::PilotRequest& r) override;
   void onLines(const msg::LineSet& m);
   void onTarget(const msg::TargetModel& m);
   void onEvent(const msg::PilotEvent& m);
@@ -39,6 +42,7 @@ class ConsoleObject : public hal::Object, private RequestSink {
                                         hal::Overflow::kReject, 8};
 
   Console console_;
+  Recorder recorder_;
 };
 
 }  // namespace hakobu::console

@@ -21,6 +21,7 @@ class Console : public OObject {
     NEW_ALL_SUBJECT_AND_OBSERVER;
     REGISTER_ALL_ENTRY;
     SET_ALL_READY_AND_NOTIFY_ENTRY;
+    glue_.object.recorder().setDefaultPath("/MS/OPEN-R/MW/DATA/CONSOLE.LOG");   // `log start` on the stick
     return glue_.init(subject, numOfSubject, observer, numOfObserver);
   }
   OStatus DoStart(const OSystemEvent&) override {

@@ -2,12 +2,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <vector>
 #include <cstring>
 #include <string>
 
 #include "firmware/console/ConsoleObject.h"
 #include "firmware/console/console.h"
 #include "firmware/console/line_editor.h"
+#include "firmware/log/reader.h"
 #include "host-tests/console/console_fixture.h"
 
 namespace hakobu::console {
@@ -449,6 +454,66 @@ TEST(ConsoleObject, CommandsLeaveThroughRequestAndDeliveriesReachTheConsole) {
   }
   EXPECT_TRUE(saw_target);
   EXPECT_TRUE(saw_port);
+}
+
+// `log start FILE` records what the object's observers receive and the
+// requests it sends; `log stop` closes a log the log reader accepts whole.
+TEST(ConsoleObject, LogStartStopRecordsAReadableLog) {
+  ConsoleObject o;
+  RecordingOutput out;
+  CapturingTransport t;
+  static_cast<hal::SubjectBase&>(*o.findPort("Request", hal::Port::Kind::kSubject)).bind(&t);
+  o.sessions().setOutput(&out);
+  const int s = o.sessions().open();
+  out.take(s);
+  auto say = [&](const std::string& line) {
+    const std::string b = line + "\r\n";
+    o.sessions().receive(s, reinterpret_cast<const std::uint8_t*>(b.data()), b.size());
+    const auto l = out.take(s);
+    return l.empty() ? std::string() : l.back();
+  };
+  const std::string path = ::testing::TempDir() + "/console-log-test.hlog";
+  std::remove(path.c_str());
+  EXPECT_EQ(say("log start /no/such/dir/x.hlog").rfind("error: log start: cannot create /no/such/dir/x.hlog", 0), 0u);
+  EXPECT_FALSE(o.recorder().active());
+  EXPECT_EQ(say("log start " + path), "ok: recording to " + path);
+  msg::TargetModel m{};
+  m.present = 1;
+  m.views = 2;
+  m.timestamp_us = 5000;
+  static_cast<hal::ObserverBase&>(*o.findPort("Target", hal::Port::Kind::kObserver)).deliver(&m);
+  EXPECT_EQ(say("push 45 200").rfind("ok: request 1 push", 0), 0u);
+  EXPECT_EQ(say("log stop"), "ok: recording stopped");
+  std::ifstream f(path, std::ios::binary);
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(bytes.empty());
+  log::LogReader r(bytes.data(), bytes.size());
+  EXPECT_TRUE(r.headerValid());
+  log::Record rec;
+  log::LogError err;
+  int targets = 0, requests = 0, errors = 0, records = 0;
+  for (;;) {
+    const auto n = r.next(&rec, &err);
+    if (n == log::LogReader::Next::kEnd) break;
+    if (n == log::LogReader::Next::kError) { ++errors; continue; }
+    ++records;
+    msg::TargetModel tm;
+    msg::PilotRequest pr;
+    if (log::decode(rec, &tm)) {
+      ++targets;
+      EXPECT_EQ(tm.views, 2u);
+      EXPECT_EQ(rec.timestamp_us, 5000u);
+    }
+    if (log::decode(rec, &pr)) {
+      ++requests;
+      EXPECT_FLOAT_EQ(pr.push_distance_mm, 200.0f);
+    }
+  }
+  EXPECT_EQ(errors, 0);
+  EXPECT_EQ(targets, 1);
+  EXPECT_EQ(requests, 1);
+  EXPECT_EQ(records, 4);   // two text records: started, stopped
+  std::remove(path.c_str());
 }
 
 }  // namespace
