@@ -137,13 +137,26 @@ void CognitionObject::drainPilot() {
 
 void CognitionObject::onLines(const msg::LineSet& m) {
   ++counters_.lines;
+  // Walking: the legs' angles change from frame to frame, and the body's
+  // height and pitch taken from them (hence the projection) are unreliable.
+  std::int32_t change = 0;
+  for (std::size_t j = 0; j < ers7::kNumLegs * ers7::kJointsPerLeg; ++j) {
+    const std::int32_t d = m.leg_urad[j] - last_legs_urad_[j];
+    change = d > change ? d : (-d > change ? -d : change);
+    last_legs_urad_[j] = m.leg_urad[j];
+  }
+  const bool walking = have_legs_ && change > kStillLegsUrad;
+  have_legs_ = true;
   vision::PlaneView v;
   if (!projector_ || !have_target_) {
     ++counters_.unprojected;
   } else {
     projector_->project(m, roles_, spec_.height_mm, &v);
   }
+  if (walking) ++counters_.walking;
+  merging_ = !walking;
   processView(v, m.frame_number, m.timestamp_us);
+  merging_ = true;
 }
 
 void CognitionObject::processView(const vision::PlaneView& v, std::uint32_t frame, std::uint64_t t_us) {
@@ -152,7 +165,7 @@ void CognitionObject::processView(const vision::PlaneView& v, std::uint32_t fram
     ++counters_.views;
     if (odo_count_ == 0) ++counters_.no_odometry;
     const std::uint32_t rebuilds = tracker_.rebuilds();
-    tracker_.merge(view_, poseAt(t_us));
+    if (merging_) tracker_.merge(view_, poseAt(t_us));
     if (tracker_.rebuilds() != rebuilds) planner_.reset();   // a fresh model: every point may be seen again
   }
   // After the robot has moved, points that were out of sight may not be.

@@ -57,6 +57,7 @@ struct CognitionCounters {
   std::uint32_t views = 0;          // LineSets that showed the box
   std::uint32_t unprojected = 0;    // LineSets dropped: no projector or roles yet
   std::uint32_t no_odometry = 0;    // views merged without any odometry (pose taken as origin)
+  std::uint32_t walking = 0;        // LineSets not merged: the legs were moving
   std::uint32_t head_commands = 0;  // HeadCommands sent
   std::uint32_t send_failures = 0;  // sends refused by an observer
 };
@@ -85,7 +86,9 @@ class CognitionObject : public hal::Object {
   const CognitionCounters& counters() const { return counters_; }
 
   // The plane-level entry (what onLines does after projection): one view at
-  // exposure time t_us.
+  // exposure time t_us.  onLines merges only views taken standing still
+  // (legs unchanged since the previous LineSet); the others are inferred
+  // (lastView) but not merged.
   void processView(const vision::PlaneView& v, std::uint32_t frame, std::uint64_t t_us);
 
  private:
@@ -130,6 +133,11 @@ class CognitionObject : public hal::Object {
   static constexpr float kReplanDistanceMm = 50;   // walked before hidden points are tried again
   float planned_at_distance_mm_ = 0;
 
+  // Leg joints moving more than this between LineSets mean walking.
+  static constexpr std::int32_t kStillLegsUrad = 20000;
+  std::int32_t last_legs_urad_[ers7::kNumLegs * ers7::kJointsPerLeg] = {};
+  bool have_legs_ = false;
+  bool merging_ = true;   // this view may be merged (the robot stands still)
   static constexpr int kOdoHistory = 16;   // ~0.5 s of odometry at 32 ms
   msg::Odometry odo_[kOdoHistory] = {};
   int odo_count_ = 0, odo_next_ = 0;

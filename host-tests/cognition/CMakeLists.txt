@@ -10,3 +10,8 @@ if(NOT HAKOBU_TARGET)
   target_compile_options(bench_cognition PRIVATE ${HAKOBU_WARNINGS})
   target_link_libraries(bench_cognition PRIVATE hakobu_vision)
 endif()
+
+# Replay of the simulator log corpus against its ground truth (host only).
+if(TARGET hakobu_replay)
+  hakobu_host_test(test_cognition_replay SOURCES test_cognition_replay.cpp DEPS hakobu_replay hakobu_sim)
+endif()

@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
               p95(m_head));
   std::printf("  host time per view (infer + merge): %.0f ns\n", ns / std::max(views, 1));
   std::printf("  targets: median length/width <= 5 mm, orientation <= 2 deg, wrong = 0 "
-              "(replay on simulator logs not yet available: plane-level synthetic only)\n");
+              "(plane-level synthetic here; the simulator replay follows)\n");
   if (json) {
     FILE* f = std::fopen(json, "w");
     if (!f) {
