@@ -15,6 +15,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vision_object_test.cpp AND TARGET hakobu_v
 endif()
 if(TARGET hakobu_imageio)
   hakobu_host_test(vision_real_test SOURCES real_frames_test.cpp DEPS hakobu_vision hakobu_imageio)
+  if(TARGET hakobu AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cpp)
+    hakobu_host_test(vision_cli_test SOURCES cli_test.cpp DEPS hakobu_imageio)
+    target_compile_definitions(vision_cli_test PRIVATE HAKOBU_CLI="$<TARGET_FILE:hakobu>")
+    add_dependencies(vision_cli_test hakobu)
+  endif()
 endif()
 
 # The pipeline for instruction counting under qemu (make bench, tools/bench/vision.sh).
