@@ -278,7 +278,9 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
     TrialResult r = runTrial(spec, o.record_paths || i < 12);
     if (r.success) ++s.successes;
     if (r.hung) ++s.hung;
-    else {
+    // Faults: errors of the trials that ended in success (a clean failure
+    // has no final pose to score).
+    else if (o.suite != Suite::kFaults || r.pilot_success) {
       if (!std::isnan(r.error_mm)) em.push_back(r.error_mm);
       ed.push_back(r.error_deg);
       ts.push_back(r.time_s);
