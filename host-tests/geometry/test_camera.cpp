@@ -309,4 +309,33 @@ TEST(SegmentProjection, MiddlePartOfALongLine) {
   EXPECT_NEAR(s.a.y(), 0.0, 1e-9);
 }
 
+// Across the modules: head angles from lookAt put a floor point on the
+// principal point, and the camera model projects the principal point back
+// onto that floor point (the camera frame of head kinematics is the camera
+// model's: z optical axis, x image right, y image down).
+TEST(Integration, LookAtThenProjectPrincipalPoint) {
+  const ctl::BodyPosture posture = ctl::bodyPosture(ctl::LegSet{});
+  const Eigen::Isometry3d ego_from_body = ctl::egoFromBody(posture);
+  for (const Eigen::Vector3d& target_ego : {Eigen::Vector3d(400, 0, 0), Eigen::Vector3d(300, 250, 0),
+                                            Eigen::Vector3d(700, -400, 0), Eigen::Vector3d(250, 0, 100)}) {
+    const Eigen::Vector3d target_body = ego_from_body.inverse() * target_ego;
+    const ctl::HeadIkResult r = ctl::lookAt(target_body, 0.0);
+    ASSERT_EQ(r.status, ctl::HeadIkStatus::kOk) << target_ego.transpose();
+    const Eigen::Isometry3d pose = ego_from_body * ctl::bodyFromCamera(r.angles);
+    const PlanePoint p = kCam.projectToPlane(pose, kCam.principalPoint(), target_ego.z());
+    ASSERT_EQ(p.status, ProjectStatus::kOk);
+    EXPECT_LT((p.point - target_ego).norm(), 1e-4) << target_ego.transpose();
+    // With the pan held at 0 a target on the robot's left (+y) appears left
+    // of the principal point: image right is body -y.
+    Eigen::Vector2d uv;
+    ASSERT_EQ(kCam.pointToImage(ego_from_body * ctl::bodyFromCamera({r.angles.tilt, 0.0, r.angles.nod}),
+                                target_ego, &uv), ProjectStatus::kOk);
+    if (target_ego.y() > 1.0) {
+      EXPECT_LT(uv.x(), kCam.principalPoint().x());
+    } else if (target_ego.y() < -1.0) {
+      EXPECT_GT(uv.x(), kCam.principalPoint().x());
+    }
+  }
+}
+
 }  // namespace
