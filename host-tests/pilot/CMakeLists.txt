@@ -3,6 +3,11 @@ hakobu_portable_test(test_pilot SOURCES test_pilot_geometry.cpp test_pilot_machi
 if(TARGET hakobu_cognition_object)
   hakobu_portable_test(test_pilot_cognition SOURCES test_pilot_cognition.cpp
                        DEPS hakobu_cognition_object hakobu_vision hakobu_control hakobu_hal)
+  if(HAKOBU_SANITIZE)
+    # The cognition object holds robot-side classes built without RTTI: no
+    # vptr checks (they need those classes' typeinfo) in this test.
+    target_compile_options(test_pilot_cognition PRIVATE -fno-sanitize=vptr)
+  endif()
 endif()
 if(TARGET hakobu_pilot_eval)
   hakobu_host_test(test_pilot_eval SOURCES test_pilot_eval.cpp DEPS hakobu_pilot_eval)
