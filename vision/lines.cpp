@@ -257,10 +257,11 @@ const HoughDirs& houghDirs() {
   return d;
 }
 
+// 32-bit on purpose (per sample in the vote): |n| <= 4096, |p| < 240*256,
+// |rho| < 340*256, so every term and the sum stay below 2^31.
 bool inBand(const LinePiece& b, std::int32_t px_q8, std::int32_t py_q8) {
-  const std::int64_t d = std::int64_t{b.band_nx_q12} * px_q8 + std::int64_t{b.band_ny_q12} * py_q8 -
-                         std::int64_t{b.band_rho_q8} * 4096;
-  return absl(d) <= std::int64_t{b.band_hw_q8} * 4096;
+  const std::int32_t d = b.band_nx_q12 * px_q8 + b.band_ny_q12 * py_q8 - b.band_rho_q8 * 4096;
+  return absi(d) <= b.band_hw_q8 * 4096;
 }
 
 // Pixels of the piece's region in the two strips, one width wide, beside its band.
@@ -301,7 +302,8 @@ void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t 
     for (std::uint16_t i = g.first_run; i != Run::kNone; i = seg.runs[i].next) {
       const Run& r = seg.runs[i];
       const std::int32_t py = r.y * 256 + 128;
-      for (int x = r.x0 + ((r.y ^ r.x0) & 1); x < r.x1; x += 2) {
+      // Every third pixel, staggered from row to row.
+      for (int x = r.x0 + (r.y + r.x0) % 3; x < r.x1; x += 3) {
         const std::int32_t px = x * 256 + 128;
         bool taken = false;
         for (int u = 0; u < num_used && !taken; ++u) taken = inBand(used[u], px, py);
@@ -315,7 +317,7 @@ void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t 
         }
       }
     }
-    const std::uint32_t need = static_cast<std::uint32_t>(prm.min_length_q8 / 512);
+    const std::uint32_t need = static_cast<std::uint32_t>(prm.min_length_q8 / 768);
     if (samples < need + 2) break;
     int bk = 0, bb = 0;
     std::uint32_t best = 0;
@@ -346,9 +348,9 @@ void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t 
     *p = band;
     p->color = g.color;
     p->alive = 1;
-    // Refine twice: refit the axis inside the band, re-centre the band on it.
+    // Refine: refit the axis inside the band, re-centre the band on it (3 rounds).
     bool fitted = true;
-    for (int round = 0; round < 2 && fitted; ++round) {
+    for (int round = 0; round < 3 && fitted; ++round) {
       accumulate(seg, *p);
       std::int32_t l1, l2;
       fitted = fitAxis(*p, l1, l2);
