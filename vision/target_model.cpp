@@ -65,6 +65,18 @@ void deriveOutline(const TargetSpec& spec, float prior_length_mm, float prior_wi
     if (id == kFrontLeft || id == kBackLeft) { yl += y; ++nl; }
     if (id == kFrontRight || id == kBackRight) { yr += y; ++nr; }
   }
+  // The front and back lines' ends disagree along the box: an end taken for
+  // real was cut (by a shadow, an occluder), which only ever shortens a
+  // line, so the outermost valid end places that end of the box.
+  auto outermost = [&](FeatureId a, FeatureId b, float sign, float* y, int* n) {
+    if (!(P[a].valid && P[b].valid)) return;
+    const float ya = dot(P[a].p, yh), yb = dot(P[b].p, yh);
+    if (std::fabs(ya - yb) <= 15.0f) return;
+    *y = (ya - yb) * sign > 0 ? ya : yb;
+    *n = 1;
+  };
+  outermost(kFrontLeft, kBackLeft, 1.0f, &yl, &nl);
+  outermost(kFrontRight, kBackRight, -1.0f, &yr, &nr);
   bool cy_known = false;
   float cy = 0.5f * (lo + hi);
   e->length_known = false;

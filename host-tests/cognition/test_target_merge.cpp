@@ -254,3 +254,17 @@ TEST(Merge, ABoxThatMovedIsRebuilt) {
   t.reset();
   EXPECT_FALSE(t.present());
 }
+
+TEST(Merge, AFalselyValidEndDoesNotShortenTheBox) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  const Pose2D robot = around(box, box.heading);
+  TargetTracker t(spec);
+  TargetEstimate v = see(spec, box, robot, Sight::all(Window{}));
+  // A shadow cut the back line 70 mm short, and vision took the cut for its end.
+  const Vec2 yh = rot90(unitFromAngle(v.heading_rad));
+  v.points[kBackLeft].p = v.points[kBackLeft].p - 70.0f * yh;
+  t.merge(v, robot);
+  EXPECT_NEAR(t.model().length_mm, box.length, 0.5f);
+  EXPECT_TRUE(t.model().length_known);
+}
