@@ -135,6 +135,7 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   have_start_ = false;
   have_anchor_ = false;
   contact_travel_mm_ = 0.0;
+  jump_waits_ = 0;
   have_rel_ = false;
   sxy_ = sxx_ = 0.0;
   h_aa_ = h_ad_ = h_dd_ = h_ae_ = h_de_ = 0.0;
@@ -458,7 +459,19 @@ void Pilot::decide(std::uint64_t now) {
                        drift_rad_per_mm_ * std::hypot(r.x - stroke_.robot_start.x, r.y - stroke_.robot_start.y));
     box_world_ = world_from_odom_ * corrected;
     world_from_odom_ = box_world_ * box_.pose.inverse();
+  } else if (modelJumped()) {
+    // A jump far beyond odometry drift (a flipped orientation rebuilt by
+    // cognition, the box moved by someone): look again before believing it,
+    // then take it as the box's change, not the odometry's.
+    if (jump_waits_ < 2) {
+      ++jump_waits_;
+      enterModel(now, now + tune_.settle_us);
+      return;
+    }
+    jump_waits_ = 0;
+    box_world_ = world_from_odom_ * box_.pose;
   } else {
+    jump_waits_ = 0;
     // Standing still: learn the odometry's scale from the robot's motion
     // relative to the box (what vision saw) against what odometry said.
     if (have_rel_) {
@@ -502,6 +515,12 @@ void Pilot::decide(std::uint64_t now) {
     case msg::PilotRequest::kPushToPose: decidePushToPose(now); break;
     default: decideLook(now); break;
   }
+}
+
+bool Pilot::modelJumped() const {
+  const Pose expected = world_from_odom_.inverse() * box_world_;
+  return std::fabs(angleDiff(box_.pose.theta, expected.theta)) > 0.6 ||
+         std::hypot(box_.pose.x - expected.x, box_.pose.y - expected.y) > 150.0;
 }
 
 void Pilot::decideLook(std::uint64_t now) {

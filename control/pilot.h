@@ -129,6 +129,7 @@ class Pilot {
                                double arrive_mm, double arrive_rad) const;
   pilot::Pose robotPose() const;
   bool modelFresh() const;
+  bool modelJumped() const;   // the box moved far more than odometry drift explains
   bool modelComplete() const;
   void sendWalk(const msg::Waypoint* w, std::uint32_t n, std::uint64_t now);
   void lookAtBox();
@@ -174,6 +175,7 @@ class Pilot {
   double line_shift_mm_ = 0.0;       // PushTarget: outward shift of a turning push's line (mm)
   double last_turn_ratio_ = 1.0;     // observed / predicted turn of the last stroke
   int stroke_count_for_shift_ = 0;
+  int jump_waits_ = 0;
   int avg_n_ = 0;                 // views averaged for the next decision
   double avg_x_ = 0.0, avg_y_ = 0.0, avg_c_ = 0.0, avg_s_ = 0.0;
   std::uint64_t avg_last_us_ = 0;

@@ -21,6 +21,9 @@ struct ExactWorld {
   Pose robot;
   bool visible = true;
   bool stuck = false;
+  double flip_after_s = -1.0;   // report the orientation turned by pi from then on
+  double nudge_after_s = -1.0;  // someone moves the box by nudge_mm then
+  Vec2 nudge_mm{0.0, 0.0};
   std::uint64_t now = 0;
   std::uint32_t queue_id = 0;
   std::uint8_t queue_state = msg::WaypointStatus::kIdle;
@@ -67,6 +70,10 @@ struct ExactWorld {
     const std::size_t before = events.size();
     while (now < end) {
       now += 32000;
+      if (nudge_after_s >= 0.0 && now > nudge_after_s * 1e6) {
+        box.pose = Pose(box.pose.x + nudge_mm.x(), box.pose.y + nudge_mm.y(), box.pose.theta);
+        nudge_after_s = -1.0;
+      }
       if (queue_state == msg::WaypointStatus::kRunning && now >= busy_until) queue_state = msg::WaypointStatus::kDone;
       msg::Odometry o{};
       o.timestamp_us = now;
@@ -86,7 +93,8 @@ struct ExactWorld {
         m.resolved = 1;
         m.x_mm = static_cast<float>(box.pose.x);
         m.y_mm = static_cast<float>(box.pose.y);
-        m.orientation_rad = static_cast<float>(box.pose.theta);
+        const bool flipped = flip_after_s >= 0.0 && now > flip_after_s * 1e6;
+        m.orientation_rad = static_cast<float>(normalizeAngle(box.pose.theta + (flipped ? 3.14159265 : 0.0)));
         m.length_mm = static_cast<float>(box.size_y_mm);   // TargetModel: length along the box's y
         m.width_mm = static_cast<float>(box.size_x_mm);
         m.height_mm = 100.0f;
@@ -189,6 +197,34 @@ TEST(PilotMachine, LostTargetScansTurnsThenFails) {
   EXPECT_EQ(w.events[0].reason, msg::PilotEvent::kTargetLost);
   EXPECT_EQ(w.scans, kDefaultMaxRetries);
   EXPECT_GE(w.queues, kDefaultMaxRetries);   // body turns between scans
+}
+
+TEST(PilotMachine, FlippedModelMidApproachIsConfirmedThenFollowed) {
+  ExactWorld w = frontOfBox();
+  w.flip_after_s = 8.0;   // cognition "corrects" the orientation while we walk round
+  Pilot p;
+  const msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kGotoTarget, 30);
+  ASSERT_EQ(w.run(p, 300.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  // The back of the box as now modelled: the old front.
+  const Vec2 g = w.box.pose.transform(Vec2(-backGoalX(200.0f, 60.0f), 0.0));
+  EXPECT_LT(std::hypot(w.robot.x - g.x(), w.robot.y - g.y()), 15.0);
+}
+
+// A box moved by someone while the robot walks round it is the box's
+// change, not odometry drift: the world goal of PushToPose stays put.
+TEST(PilotMachine, NudgedBoxIsNotMistakenForOdometryDrift) {
+  ExactWorld w = frontOfBox();
+  w.nudge_after_s = 6.0;
+  w.nudge_mm = Vec2(-250.0, 200.0);
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushToPose, 31);
+  r.world_x_mm = static_cast<float>(w.box.pose.x + 200.0);
+  r.world_y_mm = static_cast<float>(w.box.pose.y);
+  r.world_theta_rad = static_cast<float>(w.box.pose.theta);
+  ASSERT_EQ(w.run(p, 900.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_LT(std::hypot(w.box.pose.x - r.world_x_mm, w.box.pose.y - r.world_y_mm), 40.0);
 }
 
 TEST(PilotMachine, BadRequestEndsAtOnce) {
