@@ -304,6 +304,9 @@ BodyPosture bodyPosture(const LegSet& legs, std::uint8_t contact_mask) {
     return p;
   }
   const Eigen::Vector3d& n = p.ground_normal_body;
+  for (int i = 0; i < count; ++i) {   // other contact feet on the same plane (within 1e-6 mm)
+    if (std::abs(n.dot(p.paws_body[idx[i]]) + p.height_mm) <= 1e-6) p.support_mask |= 1u << idx[i];
+  }
   p.pitch_rad = std::asin(std::min(1.0, std::max(-1.0, n.x())));
   p.roll_rad = std::atan2(n.y(), n.z());
   p.status = PostureStatus::kOk;

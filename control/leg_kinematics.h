@@ -88,7 +88,7 @@ struct BodyPosture {
   double pitch_rad = 0.0;     // nose up positive
   double roll_rad = 0.0;      // left side up positive
   Eigen::Vector3d ground_normal_body = Eigen::Vector3d::UnitZ();   // unit, body frame, pointing up
-  std::uint8_t support_mask = 0;   // bit per ers7::Leg: the feet defining the plane
+  std::uint8_t support_mask = 0;   // bit per ers7::Leg: contact feet on the plane (3 or 4)
   Eigen::Vector3d paws_body[ers7::kNumLegs];   // paw contact points, body frame
 };
 

@@ -192,6 +192,7 @@ TEST(Posture, StandingHandComputed) {
   EXPECT_NEAR(p.height_mm, 138.185, 2e-3);
   EXPECT_NEAR(p.pitch_rad, -std::atan(m), 1e-9);
   EXPECT_NEAR(p.roll_rad, 0.0, 1e-12);
+  EXPECT_EQ(p.support_mask, 0x0f);   // all four paws on the plane
 }
 
 void expectOnGround(const BodyPosture& p) {
