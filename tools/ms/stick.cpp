@@ -1,6 +1,7 @@
 #include "tools/ms/stick.h"
 
 #include <fcntl.h>
+#include <spawn.h>
 #include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,27 +15,36 @@
 
 namespace fs = std::filesystem;
 
+extern char** environ;
+
 namespace hakobu::ms {
 
 int runProgram(const std::vector<std::string>& argv, std::string* output) {
+  // posix_spawn rather than fork: cheap even from a big (or sanitised) process.
   int pipefd[2];
-  if (::pipe(pipefd) != 0) return -1;
-  const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    ::dup2(pipefd[1], 1);
-    ::dup2(pipefd[1], 2);
-    ::close(pipefd[0]);
-    ::close(pipefd[1]);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::setenv("MTOOLS_SKIP_CHECK", "1", 1);
-    ::setenv("MTOOLS_NO_VFAT", "0", 1);
-    ::execvp(args[0], args.data());
-    ::_exit(127);
-  }
+  if (::pipe2(pipefd, O_CLOEXEC) != 0) return -1;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipefd[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, pipefd[1], 2);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  // mtools: no geometry sanity check on image files.
+  std::vector<std::string> env_store = {"MTOOLS_SKIP_CHECK=1"};
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "MTOOLS_SKIP_CHECK=", 18) != 0) env_store.push_back(*e);
+  std::vector<char*> env;
+  for (auto& e : env_store) env.push_back(e.data());
+  env.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), env.data());
+  posix_spawn_file_actions_destroy(&actions);
   ::close(pipefd[1]);
+  if (rc != 0) {
+    ::close(pipefd[0]);
+    return rc == ENOENT ? 127 : -1;
+  }
   std::string out;
   char buf[4096];
   for (;;) {
