@@ -12,6 +12,11 @@ hakobu_portable_test(vision_test SOURCES ${vision_test_sources} DEPS hakobu_visi
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vision_object_test.cpp AND TARGET hakobu_vision_object)
   hakobu_portable_test(vision_object_test SOURCES vision_object_test.cpp render.cpp alloc_count.cpp
                        DEPS hakobu_vision_object hakobu_config)
+  if(HAKOBU_SANITIZE)
+    # The object is robot code, built without RTTI: UBSan's vptr checks
+    # need its typeinfo.
+    target_compile_options(vision_object_test PRIVATE -fno-sanitize=vptr)
+  endif()
 endif()
 if(TARGET hakobu_imageio)
   hakobu_host_test(vision_real_test SOURCES real_frames_test.cpp DEPS hakobu_vision hakobu_imageio)
