@@ -8,12 +8,6 @@ ConsoleObject::ConsoleObject() : hal::Object(kName) {
   console_.watch(this);
 }
 
-bool ConsoleObject::send(const msg::PilotRequest& r) {
-  const bool ok = request_.send(r);
-  if (ok) recorder_.record(nowUs(), r);
-  return ok;
-}
-
 void ConsoleObject::onLines(const msg::LineSet& m) {
   recorder_.record(m.timestamp_us, m);
   console_.onLines(m);

@@ -27,7 +27,13 @@ class ConsoleObject : public hal::Object, private RequestSink {
   Recorder& recorder() { return recorder_; }   // `log start|stop`
 
  private:
-  bool send(const msg::PilotRequest& r) override;
+  // Inline on purpose: no key function, so RTTI-enabled code (tests under
+  // UBSan) gets this robot-side class's type_info where it uses it.
+  bool send(const msg::PilotRequest& r) override {
+    const bool ok = request_.send(r);
+    if (ok) recorder_.record(nowUs(), r);
+    return ok;
+  }
   void onLines(const msg::LineSet& m);
   void onTarget(const msg::TargetModel& m);
   void onEvent(const msg::PilotEvent& m);
