@@ -583,7 +583,7 @@ void Pilot::observeStroke() {
 
 void Pilot::decidePush(std::uint64_t now) {
   observeStroke();
-  if (stuck_ >= 2) {
+  if (stuck_ >= 3) {
     finish(msg::PilotEvent::kFailure, msg::PilotEvent::kBoxStuck, "box does not move when pushed", 0.0, 0.0, now);
     return;
   }
@@ -672,7 +672,7 @@ bool Pilot::strokeOrApproach(const Vec2& start_obj, double alpha, const PushPrim
   const double heading_err = angleDiff(line.heading, r.theta);
   const double depth = support(box_, alpha);
   // Placed for a stroke: behind the box on the line, roughly facing along it.
-  const bool placed = along < -(depth + fp_.front_mm - 25.0) && std::fabs(lateral) < 60.0 &&
+  const bool placed = along < -(depth + fp_.front_mm - 25.0) && std::fabs(lateral) < 90.0 &&
                       std::fabs(heading_err) < 0.35;
   if (!pushing_ || !placed) {
     if (pushing_) {   // lost the line (the box turned away): approach again
@@ -731,7 +731,7 @@ bool Pilot::strokeOrApproach(const Vec2& start_obj, double alpha, const PushPrim
 
 void Pilot::decidePushToPose(std::uint64_t now) {
   observeStroke();
-  if (stuck_ >= 2) {
+  if (stuck_ >= 3) {
     finish(msg::PilotEvent::kFailure, msg::PilotEvent::kBoxStuck, "box does not move when pushed", 0.0, 0.0, now);
     return;
   }
