@@ -140,10 +140,12 @@ std::string makeMjcf(const WorldSpec& spec) {
        "diffuse=\"0 0 0\" specular=\"0 0 0\" ambient=\""
     << num(am) << " " << num(am) << " " << num(am) << "\"/>\n";
   // Trunk: the chest reaches ahead of the front shoulders; the legs attach outside it.
-  x << "<geom name=\"trunk\" class=\"robot\" type=\"box\" pos=\"0.008 0 0.012\" size=\"0.105 0.05 0.042\" mass=\""
+  // The trunk is deep (belly about 50 mm above the floor in the stance) so
+  // that a box of usual height meets the chest, not the belly.
+  x << "<geom name=\"trunk\" class=\"robot\" type=\"box\" pos=\"0.008 0 -0.008\" size=\"0.105 0.05 0.056\" mass=\""
     << num(ers7::kMassKg * 0.6) << "\"/>\n"
-    << "<geom name=\"chest\" class=\"robot\" type=\"capsule\" fromto=\"0.1 -0.035 0.0 0.1 0.035 0.0\" size=\"0.03\" "
-       "mass=\"0.05\"/>\n";
+    << "<geom name=\"chest\" class=\"robot\" type=\"capsule\" fromto=\"0.1 -0.035 -0.025 0.1 0.035 -0.025\" "
+       "size=\"0.03\" mass=\"0.05\"/>\n";
 
   // Head chain: fixed link to the tilt axis, then tilt, pan, nod, camera.
   x << "<body name=\"neck_base\" " << placement(dhTransform(ers7::kHeadChainFixed)) << ">\n"
