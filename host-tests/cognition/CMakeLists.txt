@@ -3,6 +3,11 @@ set(cognition_tests test_target_spec.cpp test_target_infer.cpp test_target_merge
     test_target_view.cpp test_cognition_object.cpp test_target_aim.cpp test_target_project.cpp)
 hakobu_portable_test(test_cognition SOURCES ${cognition_tests}
   DEPS hakobu_cognition_object hakobu_vision hakobu_config)
+if(HAKOBU_SANITIZE)
+  # Robot-side classes (the cognition object, projector, aimer) are built
+  # without RTTI: UBSan's vptr checks need their typeinfo.
+  target_compile_options(test_cognition PRIVATE -fno-sanitize=vptr)
+endif()
 
 # The cognition section of `make bench` (tools/bench/cognition.sh runs it).
 if(NOT HAKOBU_TARGET)
@@ -14,4 +19,7 @@ endif()
 # Replay of the simulator log corpus against its ground truth (host only).
 if(TARGET hakobu_replay)
   hakobu_host_test(test_cognition_replay SOURCES test_cognition_replay.cpp DEPS hakobu_replay hakobu_sim)
+  if(HAKOBU_SANITIZE)
+    target_compile_options(test_cognition_replay PRIVATE -fno-sanitize=vptr)
+  endif()
 endif()
