@@ -160,11 +160,15 @@ void buildRegions(SegmentBuffers& buf) {
       Run& rb = runs[b];
       if (ra.color == rb.color && ra.x0 < rb.x1 && rb.x0 < ra.x1) {
         const std::uint16_t pa = findRoot(runs, static_cast<std::uint16_t>(a));
-        const std::uint16_t pb = findRoot(runs, static_cast<std::uint16_t>(b));
-        if (pa < pb)
-          runs[pb].parent = pa;
-        else if (pb < pa)
-          runs[pa].parent = pb;
+        if (rb.parent == b) {
+          rb.parent = pa;   // b not joined yet: the usual case, and pa < a < b
+        } else {
+          const std::uint16_t pb = findRoot(runs, static_cast<std::uint16_t>(b));
+          if (pa < pb)
+            runs[pb].parent = pa;
+          else if (pb < pa)
+            runs[pa].parent = pb;
+        }
       }
       if (ra.x1 <= rb.x1)
         ++a;
