@@ -20,6 +20,20 @@ TEST(Wlan, GoodSettingsParseAndRenderBackTheSame) {
   EXPECT_EQ(again.values, s.values);
 }
 
+// Regression (fuzz_wlan): a file in another key order renders in the
+// canonical order and still parses back to the same settings.
+TEST(Wlan, RenderUsesCanonicalOrderAndKeepsEverySetting) {
+  WlanSettings s, again;
+  Diags d;
+  ASSERT_TRUE(parseWlan("ESSID=x\nHOSTNAME=1\n# c\n", "W", &s, &d));
+  const std::string out = renderWlan(s);
+  EXPECT_LT(out.find("HOSTNAME=1\r\n"), out.find("ESSID=x\r\n"));
+  ASSERT_TRUE(parseWlan(out, "again", &again, &d));
+  ASSERT_EQ(again.values.size(), 2u);
+  EXPECT_EQ(*again.find("ESSID"), "x");
+  EXPECT_EQ(*again.find("HOSTNAME"), "1");
+}
+
 TEST(Wlan, CommentsBlankLinesAndSpacesAreFine) {
   Diags d;
   EXPECT_TRUE(parseWlan("# net\n\n  ESSID = lab net \nWEPENABLE=1\nWEPKEY=0xAD4278E4A4\n", "W", nullptr, &d))

@@ -1,5 +1,6 @@
 // Fuzzes the WLANDFLT.TXT parser and validator: any bytes; accepted
-// settings render to a file that parses back to the same settings; every
+// settings render to a file that parses back to the same settings (keys
+// in canonical order); every
 // problem is one line naming the file.
 // fuzz-deps: hakobu_ms
 // fuzz-seeds: tools/fuzz/seeds/wlan
@@ -24,7 +25,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     WlanSettings again;
     Diags d2;
     if (!parseWlan(renderWlan(s), "again", &again, &d2)) __builtin_trap();
-    if (again.values != s.values) __builtin_trap();
+    // The file is written in canonical key order: same settings, any order.
+    if (again.values.size() != s.values.size()) __builtin_trap();
+    for (const auto& kv : s.values) {
+      const std::string* v = again.find(kv.first);
+      if (!v || *v != kv.second) __builtin_trap();
+    }
   }
   return 0;
 }
