@@ -4,7 +4,7 @@
 // system call the plugin watches: getpid(0x48414b42, stage); 1 lookup,
 // 2 runs, 3 regions, 4 lines, 0 everything else.
 //
-//   bench_vision_insns [--tm FILE --col FILE RAW...]
+//   bench_vision_insns [--no-synthetic] [--tm FILE --col FILE RAW...]
 // renders the synthetic benchmark frames (render.h: benchFrames) and
 // processes them with the synthetic table, then each raw band frame with
 // the given table, each frame `kRepeat` times.  Prints a digest of the
@@ -66,10 +66,14 @@ int main(int argc, char** argv) {
   std::vector<std::uint8_t> bands(ers7::kFrameBytes);
   int frames = 0;
 
+  bool synthetic = true;
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--no-synthetic")) synthetic = false;
   vtest::makeSyntheticTable(*table);
   vision::LineParams synth;
   synth.color_mask = vtest::kTapeMask;
   for (const vtest::BenchFrame& f : vtest::benchFrames()) {
+    if (!synthetic) break;
     vtest::render(f.scene, f.noise, f.seed, bands.data());
     run(*table, synth, bands.data(), *work);
     ++frames;
@@ -80,7 +84,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--tm") && i + 1 < argc) tm = argv[++i];
     else if (!std::strcmp(argv[i], "--col") && i + 1 < argc) col = argv[++i];
-    else raws.push_back(argv[i]);
+    else if (std::strcmp(argv[i], "--no-synthetic") != 0) raws.push_back(argv[i]);
   }
   if (!raws.empty()) {
     vision::LoadError e;

@@ -278,12 +278,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_vision_opencv: unknown mode '%s'\n", mode.c_str());
     return 2;
   }
-  const char *mips = nullptr, *x86h = nullptr, *x86o = nullptr, *json = nullptr;
+  const char *mips = nullptr, *x86h = nullptr, *x86o = nullptr, *json = nullptr, *mips_real = nullptr;
   for (int i = 2; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--mips")) mips = argv[++i];
     else if (!std::strcmp(argv[i], "--x86-hakobu")) x86h = argv[++i];
     else if (!std::strcmp(argv[i], "--x86-opencv")) x86o = argv[++i];
     else if (!std::strcmp(argv[i], "--json")) json = argv[++i];
+    else if (!std::strcmp(argv[i], "--mips-real")) mips_real = argv[++i];
   }
   if (!mips || !x86h || !x86o || !json) {
     std::fprintf(stderr, "bench_vision_opencv report: need --mips, --x86-hakobu, --x86-opencv, --json\n");
@@ -344,6 +345,17 @@ int main(int argc, char** argv) {
               rle, "regions", regions, "lines", lines);
   std::printf("    %-22s %10.0f   (target <= 1,000,000)\n", "segmentation", lookup + rle + regions);
   std::printf("    %-22s %10.0f   (target <= 1,800,000)\n", "total", mips_total);
+  if (mips_real) {
+    const auto cr = readCounts(mips_real, err);
+    const double nr = 2.0 * static_cast<double>(frames.size() - synth.size());
+    if (err.empty() && nr > 0) {
+      const double ns = 2.0 * static_cast<double>(synth.size());
+      std::printf("    %-22s %10s %10s\n", "per frame, split:", "synthetic", "real");
+      const char* names[4] = {"lookup", "runs", "regions", "lines"};
+      for (int st = 1; st <= 4; ++st)
+        std::printf("    %-22s %10.0f %10.0f\n", names[st - 1], (get(cm, st) - get(cr, st)) / ns, get(cr, st) / nr);
+    }
+  }
   std::printf("  against OpenCV (inRange + connectedComponentsWithStats + LSD per colour):\n");
   std::printf("    x86-64 instructions per frame  hakobu %10.0f  OpenCV %12.0f  ratio %6.1fx (target >= 8x)\n",
               x86_hakobu, x86_opencv, insns_ratio);

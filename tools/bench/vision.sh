@@ -32,6 +32,10 @@ else
 fi
 qemu-mipsel -L /usr/mipsel-linux-gnu -plugin "$plugin,out=$work/mips.txt" "$mips_insns" "${real[@]}" \
   > "$work/mips.out" || { echo "vision bench: qemu-mipsel run failed" >&2; exit 1; }
+if [ ${#real[@]} -gt 0 ]; then   # the real frames alone, for the table
+  qemu-mipsel -L /usr/mipsel-linux-gnu -plugin "$plugin,out=$work/mips_real.txt" "$mips_insns" --no-synthetic \
+    "${real[@]}" > /dev/null || { echo "vision bench: qemu-mipsel run failed" >&2; exit 1; }
+fi
 qemu-x86_64 -plugin "$plugin,out=$work/x86_hakobu.txt" "$host_insns" "${real[@]}" \
   > "$work/x86_hakobu.out" || { echo "vision bench: qemu-x86_64 hakobu run failed" >&2; exit 1; }
 qemu-x86_64 -plugin "$plugin,out=$work/x86_opencv.txt" "$opencv" count-opencv "${real[@]}" \
@@ -44,4 +48,5 @@ if ! cmp -s "$work/mips.out" "$work/x86_hakobu.out"; then
 fi
 echo "MIPS and host results identical: $(cat "$work/mips.out")"
 "$opencv" report --mips "$work/mips.txt" --x86-hakobu "$work/x86_hakobu.txt" \
-  --x86-opencv "$work/x86_opencv.txt" --json build/bench/vision.json "${real[@]}"
+  --x86-opencv "$work/x86_opencv.txt" --json build/bench/vision.json \
+  $([ -f "$work/mips_real.txt" ] && echo --mips-real "$work/mips_real.txt") "${real[@]}"
