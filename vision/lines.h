@@ -38,7 +38,7 @@ struct LineParams {
   std::int32_t bridge_gap_q8 = 48 * 256;          // gap at most (1/256 px) ...
   std::int32_t bridge_gap_widths = 6;             // ... and at most this many widths
   int max_peel = 4;                               // bands split from one region
-  std::uint32_t max_peel_pixels = 3000;           // larger non-bar regions are not split (px)
+  std::uint32_t max_peel_pixels = 2000;           // larger non-bar regions are not split (px)
   std::uint32_t min_peel_pixels = 40;             // nor smaller ones: too small for two lines (px)
   std::uint32_t max_peel_fill_percent = 45;       // nor those filling more of their bounding box (%)
 };
