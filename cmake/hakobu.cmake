@@ -14,7 +14,10 @@ set(HAKOBU_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
 set(HAKOBU_WARNINGS -Wall -Wextra -Wpedantic -Werror)
 add_compile_options(-ffp-contract=off)   # same floating-point results on host and MIPS
 if(HAKOBU_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # No vptr checks: host tools use robot-side classes built with -fno-rtti,
+  # whose typeinfo the check would need.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
