@@ -7,7 +7,7 @@ target_compile_options(hakobu PRIVATE ${HAKOBU_WARNINGS})
 target_compile_definitions(hakobu PRIVATE HAKOBU_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                           HAKOBU_SHARED_DATA="${HAKOBU_SHARED_DATA}")
 set(hakobu_cli_libs hakobu_msg hakobu_hal)
-foreach(lib hakobu_sim hakobu_replay hakobu_host hakobu_console hakobu_ms
+foreach(lib hakobu_sim_demo hakobu_sim hakobu_replay hakobu_host hakobu_console hakobu_ms
             hakobu_vision_object hakobu_cognition_object hakobu_locomotion_object
             hakobu_pilot_eval hakobu_vision hakobu_control hakobu_config hakobu_log
             hakobu_imageio)

@@ -2,8 +2,9 @@
 // back without touching it and pushes it 40 cm forward, headless.  Writes
 // into out_dir: summary.txt, trajectory.png, frames/frame_NNN.png
 // (annotated top-down frames), demo.hlog (a hakobu log: every message,
-// ground truth and annotations).  Runs in the plan-level world until the
-// MuJoCo closed loop is wired to it; the summary says which world ran.
+// ground truth and annotations).  This is the plan-level world
+// (`hakobu demo --world plan`); the default, `--world sim`, runs the MuJoCo
+// closed loop (tools/simdemo/sim_demo.h).  The summary says which world ran.
 #pragma once
 
 #include <string>

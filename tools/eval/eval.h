@@ -55,6 +55,7 @@ struct TrialResult {
   Pose goal;                  // goto: robot goal; push/pushto: box goal (true world)
   Box box_start, box_end;
   std::vector<Sample> path;   // every 0.5 s (when recorded)
+  std::vector<Pose> believed_path;   // the robot's own (odometry) path in the world, drawn purple when given
 };
 
 struct SuiteOptions {

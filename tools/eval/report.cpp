@@ -91,6 +91,9 @@ void drawTrialInto(cv::Mat& img, const TrialResult& t, const std::string& title)
                              : cv::Scalar(40, 40, 220);
     cv::line(img, v.px(a.robot.x, a.robot.y), v.px(b.robot.x, b.robot.y), c, 2, cv::LINE_AA);
   }
+  for (std::size_t i = 1; i < t.believed_path.size(); ++i)
+    cv::line(img, v.px(t.believed_path[i - 1].x, t.believed_path[i - 1].y),
+             v.px(t.believed_path[i].x, t.believed_path[i].y), cv::Scalar(180, 40, 180), 1, cv::LINE_AA);
   drawBox(img, v, t.box_end, cv::Scalar(200, 120, 40), 2);
   cv::circle(img, v.px(t.goal.x, t.goal.y), 6, cv::Scalar(0, 160, 0), 2, cv::LINE_AA);
   drawArrow(img, v, t.goal, 60.0, cv::Scalar(0, 160, 0));
