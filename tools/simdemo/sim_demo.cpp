@@ -250,6 +250,18 @@ std::string demoSummary(const DemoLog& log, const RunFacts& facts, const DemoSco
                 g1.robot_x_mm, g1.robot_y_mm, g1.robot_theta_rad * kDeg, g1.box_x_mm, g1.box_y_mm,
                 g1.box_theta_rad * kDeg);
   o += b;
+  Pose wfo;
+  if (worldFromOdom(log, &wfo)) {
+    const msg::Odometry& od = log.odometry.back();
+    const Pose believed = wfo * Pose(od.x_mm, od.y_mm, od.theta_rad);
+    const msg::GroundTruth& gt = truthAt(log, tS(od.timestamp_us));
+    std::snprintf(b, sizeof b,
+                  "odometry at the end: %.0f mm and %+.1f deg off the true pose after %.0f mm walked"
+                  " (the Pilot's own push figures are in this frame)\n",
+                  std::hypot(believed.x - gt.robot_x_mm, believed.y - gt.robot_y_mm),
+                  wrap(believed.theta - gt.robot_theta_rad) * kDeg, od.distance_mm);
+    o += b;
+  }
   if (facts.wall_s > 0) {
     std::snprintf(b, sizeof b,
                   "time: %.1f s simulated, %.1f s wall (%.1f s CPU in this process; %.1f s wall rendering %llu camera"
