@@ -159,3 +159,6 @@ TEST(SimCamera, YcrcbConversionInvertsSonysFormula) {
   EXPECT_NEAR(g, 80, 0.01);
   EXPECT_NEAR(b, 40, 0.01);
 }
+
+// Mesa's OSMesa keeps per-buffer state it never frees; those are not ours.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa\n"; }
