@@ -5,7 +5,7 @@
 
 namespace hakobu::vision {
 
-AimStatus KinematicAimer::aim(float x_mm, float y_mm, float z_mm, AimAngles* out) const {
+AimStatus KinematicAimer::aimAt(float x_mm, float y_mm, float z_mm, AimAngles* out) const {
   const Eigen::Isometry3d ego_from_body = control::egoFromBody(height_mm_, pitch_rad_, roll_rad_);
   const Eigen::Vector3d p_body = ego_from_body.inverse() * Eigen::Vector3d(x_mm, y_mm, z_mm);
   const control::HeadIkResult r = control::lookAt(p_body);

@@ -15,9 +15,14 @@ class KinematicAimer final : public HeadAimer {
     pitch_rad_ = pitch_rad;
     roll_rad_ = roll_rad;
   }
-  AimStatus aim(float x_mm, float y_mm, float z_mm, AimAngles* out) const override;
+  // Inline, so that the class has no key function: code built with RTTI
+  // (tools, sanitizer builds) emits its typeinfo itself.
+  AimStatus aim(float x_mm, float y_mm, float z_mm, AimAngles* out) const override {
+    return aimAt(x_mm, y_mm, z_mm, out);
+  }
 
  private:
+  AimStatus aimAt(float x_mm, float y_mm, float z_mm, AimAngles* out) const;
   float height_mm_ = 105, pitch_rad_ = 0, roll_rad_ = 0;
 };
 

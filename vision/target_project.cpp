@@ -25,7 +25,7 @@ Eigen::Isometry3d CameraProjector::egoFromCamera(const msg::LineSet& l) {
   return control::egoFromBody(p) * control::bodyFromCamera(h);
 }
 
-int CameraProjector::project(const msg::LineSet& l, const RoleTable& roles, float top_mm,
+int CameraProjector::projectLines(const msg::LineSet& l, const RoleTable& roles, float top_mm,
                              PlaneView* out) const {
   const Eigen::Isometry3d ego_from_cam = egoFromCamera(l);
   int added = 0;

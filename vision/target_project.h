@@ -32,8 +32,14 @@ class CameraProjector final : public LineProjector {
  public:
   explicit CameraProjector(const CameraModel& camera = CameraModel(), float pixel_sigma = 0.7f)
       : camera_(camera), pixel_sigma_(pixel_sigma) {}
+  // Inline, so that the class has no key function: code built with RTTI
+  // (tools, sanitizer builds) emits its typeinfo itself.
   int project(const msg::LineSet& lines, const RoleTable& roles, float top_mm,
-              PlaneView* out) const override;
+              PlaneView* out) const override {
+    return projectLines(lines, roles, top_mm, out);
+  }
+  int projectLines(const msg::LineSet& lines, const RoleTable& roles, float top_mm,
+                   PlaneView* out) const;
   // The camera's pose in the egocentric frame at the LineSet's exposure.
   static Eigen::Isometry3d egoFromCamera(const msg::LineSet& lines);
 
