@@ -394,13 +394,21 @@ bool runSimDemo(const SimDemoOptions& o, SimDemoResult* result, std::string* err
     }
     sim::SimOptions so;
     so.seed = o.seed;
+    so.render = o.render;
     so.log_path = log_path;
     so.log_frames_every = std::max(1, o.log_frames_every);
-    sim::Simulation s(scenario, so);
+    // The objects first: the simulation's runtime unbinds their ports when
+    // it is destroyed, so they must outlive it.
     sim::StackOptions sto;
     sto.target_spec_json = scenario.target_spec_json;
     sim::Stack stack(sto);
+    // Our own scripted console, for the same reason (the simulation's own
+    // one is destroyed before its runtime unbinds it).
+    sim::ScriptedConsole console;
+    so.scripted_console = false;
+    sim::Simulation s(scenario, so);
     stack.addTo(s);
+    s.add(console);
     s.wire(std::string(HAKOBU_SOURCE_DIR) + "/MS/OPEN-R/MW/CONF/CONNECT.CFG");
     s.start();
     bool requested = false;
@@ -409,7 +417,7 @@ bool runSimDemo(const SimDemoOptions& o, SimDemoResult* result, std::string* err
       s.advance(0.032);
       if (!requested && s.timeS() >= 0.5) {
         requested = true;
-        if (!s.sendRequest(scenario.request)) {
+        if (!console.send(scenario.request)) {
           *error = "nobody took the PilotRequest (no Cognition object wired)";
           return false;
         }
@@ -419,7 +427,9 @@ bool runSimDemo(const SimDemoOptions& o, SimDemoResult* result, std::string* err
         f.phases.emplace_back(s.timeS(), p);
         last_phase = p;
       }
-      if (requested && s.requestDone()) break;
+      bool done = false;
+      for (const msg::PilotEvent& e : console.events()) done = done || e.request_id == scenario.request.request_id;
+      if (done) break;
     }
     s.finish();
     f.sim_s = s.timeS();

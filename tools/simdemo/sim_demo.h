@@ -33,6 +33,7 @@ struct SimDemoOptions {
   int log_frames_every = 10;  // camera frames kept in the log (every Nth)
   int max_frames = 36;        // annotated frames written (at most)
   bool shadows = true;
+  bool render = true;         // false: no camera frames (vision sees nothing; for quick checks)
   std::uint64_t seed = 1;
 };
 
