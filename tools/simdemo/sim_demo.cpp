@@ -85,6 +85,30 @@ bool worldFromOdom(const DemoLog& log, Pose* out) {
   return true;
 }
 
+struct ModelError {
+  double length_mm = 0, width_mm = 0, orient_deg = 0, pos_mm = 0;
+};
+
+// A model against the truth at time t, in the body frame (model through the
+// odometry, truth through the true pose), as `hakobu replay --truth` does.
+ModelError modelError(const DemoLog& log, const msg::TargetModel& m, double t) {
+  ModelError e;
+  std::size_t i = 0;
+  while (i + 1 < log.odometry.size() && tS(log.odometry[i + 1].timestamp_us) <= t) ++i;
+  const msg::Odometry& o = log.odometry[i];
+  const msg::GroundTruth& g = truthAt(log, t);
+  const Pose mb = Pose(o.x_mm, o.y_mm, o.theta_rad).inverse() * Pose(m.x_mm, m.y_mm, m.orientation_rad);
+  const Pose tb = robotOf(g).inverse() * Pose(g.box_x_mm, g.box_y_mm, g.box_theta_rad);
+  e.pos_mm = std::hypot(mb.x - tb.x, mb.y - tb.y);
+  double da = wrap(mb.theta - tb.theta);
+  if (!m.resolved) da = std::remainder(da, kPi);
+  e.orient_deg = std::fabs(da) * kDeg;
+  // TargetModel length runs along the box's own y: GroundTruth's width.
+  e.length_mm = m.length_mm - g.box_width_mm;
+  e.width_mm = m.width_mm - g.box_length_mm;
+  return e;
+}
+
 }  // namespace
 
 bool readDemoLog(const std::vector<std::uint8_t>& bytes, DemoLog* out, std::string* error) {
@@ -114,6 +138,7 @@ bool readDemoLog(const std::vector<std::uint8_t>& bytes, DemoLog* out, std::stri
       if (t.present) {
         out->target = t;
         out->has_target = true;
+        out->targets.push_back(t);
       }
     } else if (rec.type == msg::RecordId<msg::CameraFrame>::kValue) {
       ++out->camera_frames;
@@ -129,21 +154,13 @@ bool readDemoLog(const std::vector<std::uint8_t>& bytes, DemoLog* out, std::stri
 DemoScore scoreDemo(const DemoLog& log, const RunFacts& facts) {
   DemoScore s;
   const msg::GroundTruth& g1 = log.truth.back();
-  // The box model at the end, in the body frame (model through odometry,
-  // truth through the true pose), as `hakobu replay --truth` compares.
   if (log.has_target && !log.odometry.empty()) {
-    const msg::TargetModel& m = log.target;
-    const msg::Odometry& o = log.odometry.back();
-    const Pose mb = Pose(o.x_mm, o.y_mm, o.theta_rad).inverse() * Pose(m.x_mm, m.y_mm, m.orientation_rad);
-    const Pose tb = robotOf(g1).inverse() * Pose(g1.box_x_mm, g1.box_y_mm, g1.box_theta_rad);
+    const ModelError e = modelError(log, log.target, tS(g1.timestamp_us));
     s.has_model = true;
-    s.model_pos_err_mm = std::hypot(mb.x - tb.x, mb.y - tb.y);
-    double da = wrap(mb.theta - tb.theta);
-    if (!m.resolved) da = std::remainder(da, kPi);
-    s.model_orient_err_deg = std::fabs(da) * kDeg;
-    // TargetModel length runs along the box's own y: GroundTruth's width.
-    s.model_length_err_mm = m.length_mm - g1.box_width_mm;
-    s.model_width_err_mm = m.width_mm - g1.box_length_mm;
+    s.model_pos_err_mm = e.pos_mm;
+    s.model_orient_err_deg = e.orient_deg;
+    s.model_length_err_mm = e.length_mm;
+    s.model_width_err_mm = e.width_mm;
   }
   const double t_push = firstPushS(facts);
   const double t_end = tS(g1.timestamp_us);
@@ -155,6 +172,20 @@ DemoScore scoreDemo(const DemoLog& log, const RunFacts& facts) {
     const bool touch = g.flags & msg::GroundTruth::kBoxTouched;
     if (touch && !prev) ++s.approach_contacts;
     prev = touch;
+  }
+  if (t_push >= 0 && !log.odometry.empty()) {
+    for (const msg::TargetModel& m : log.targets)
+      if (tS(m.timestamp_us) <= t_push) {
+        s.has_push_model = true;
+        s.push_model = m;
+      }
+    if (s.has_push_model) {
+      const ModelError e = modelError(log, s.push_model, tS(s.push_model.timestamp_us));
+      s.push_model_pos_err_mm = e.pos_mm;
+      s.push_model_orient_err_deg = e.orient_deg;
+      s.push_model_length_err_mm = e.length_mm;
+      s.push_model_width_err_mm = e.width_mm;
+    }
   }
   if (t_push >= 0) {
     s.approach_done = true;
@@ -200,6 +231,16 @@ std::string demoSummary(const DemoLog& log, const RunFacts& facts, const DemoSco
                 g0.box_width_mm, g0.box_length_mm, g0.box_height_mm, g0.box_x_mm, g0.box_y_mm,
                 g0.box_theta_rad * kDeg, g0.robot_x_mm, g0.robot_y_mm, g0.robot_theta_rad * kDeg);
   o += b;
+  if (s.has_push_model) {
+    std::snprintf(b, sizeof b,
+                  "box model when the push began (t = %.1f s, %u views, %s): length %.0f mm (error %+.0f), width"
+                  " %.0f mm (error %+.0f), orientation error %.1f deg, centre %.0f mm off (body frame)\n",
+                  tS(s.push_model.timestamp_us), s.push_model.views,
+                  s.push_model.resolved ? "orientation resolved" : "orientation ambiguous by 180 deg",
+                  s.push_model.length_mm, s.push_model_length_err_mm, s.push_model.width_mm, s.push_model_width_err_mm,
+                  s.push_model_orient_err_deg, s.push_model_pos_err_mm);
+    o += b;
+  }
   if (s.has_model) {
     std::snprintf(b, sizeof b,
                   "box model at the end (%u views, %s): length %.0f mm (error %+.0f), width %.0f mm (error %+.0f),"

@@ -46,6 +46,7 @@ struct DemoLog {
   msg::PilotRequest request{};
   bool has_target = false;
   msg::TargetModel target{};   // the last model the cognition object sent
+  std::vector<msg::TargetModel> targets;   // every model sent (present ones)
   std::uint32_t camera_frames = 0, damaged_records = 0;
 };
 
@@ -60,6 +61,10 @@ struct RunFacts {
 struct DemoScore {
   bool has_model = false;
   double model_length_err_mm = 0, model_width_err_mm = 0, model_orient_err_deg = 0, model_pos_err_mm = 0;
+  bool has_push_model = false;  // the model when the first push stroke began
+  msg::TargetModel push_model{};
+  double push_model_length_err_mm = 0, push_model_width_err_mm = 0, push_model_orient_err_deg = 0,
+         push_model_pos_err_mm = 0;
   bool approach_done = false;   // a push stroke began
   double approach_t_s = 0, approach_err_mm = 0, approach_err_deg = 0;
   int approach_contacts = 0;    // separate touches before the first stroke (truth flags)
