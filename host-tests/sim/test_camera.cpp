@@ -6,10 +6,12 @@
 #include <fstream>
 #include <memory>
 
+#include "control/head_kinematics.h"
 #include "tools/sim/camera.h"
 #include "tools/sim/colour_table.h"
 #include "tools/sim/robot_geometry.h"
 #include "tools/sim/simulation.h"
+#include "vision/camera_model.h"
 
 using namespace hakobu;
 using namespace hakobu::sim;
@@ -31,16 +33,36 @@ void stand(World& w, double tilt, double pan, double nod) {
   w.step();
 }
 
+// The project's own projection: the world point into the body frame, then
+// vision::CameraModel with the camera pose from control::bodyFromCamera for
+// the robot's head joint angles (not the simulator's rendering camera).
 Eigen::Vector2d project(const World& w, const Eigen::Vector3d& p_world) {
-  Eigen::Vector3d c = w.cameraInWorld().inverse() * p_world;
-  return normalisedToPixel({c.x() / c.z(), c.y() / c.z()});
+  static const vision::CameraModel model;
+  const double* j = w.joints();
+  const Eigen::Isometry3d body_from_camera =
+      control::bodyFromCamera(control::HeadAngles{j[ers7::kHeadTilt], j[ers7::kHeadPan], j[ers7::kHeadNod]});
+  Eigen::Vector2d uv(-1e9, -1e9);
+  EXPECT_EQ(model.pointToImage(body_from_camera, w.bodyInWorld().inverse() * p_world, &uv),
+            vision::ProjectStatus::kOk);
+  return uv;
+}
+
+// The world direction of the viewing ray through image point (u, v).
+Eigen::Vector3d rayAt(const World& w, double u, double v) {
+  static const vision::CameraModel model;
+  const double* j = w.joints();
+  const Eigen::Isometry3d world_from_camera =
+      w.bodyInWorld() *
+      control::bodyFromCamera(control::HeadAngles{j[ers7::kHeadTilt], j[ers7::kHeadPan], j[ers7::kHeadNod]});
+  Eigen::Vector3d ray_cam = Eigen::Vector3d::UnitZ();
+  EXPECT_TRUE(model.imageToRay({u, v}, &ray_cam));
+  return world_from_camera.linear() * ray_cam;
 }
 
 // The floor point seen at pixel (u, v).
 Eigen::Vector3d floorAt(const World& w, double u, double v) {
   Eigen::Isometry3d cam = w.cameraInWorld();
-  Eigen::Vector2d n = pixelToNormalised({u, v});
-  Eigen::Vector3d ray = cam.linear() * Eigen::Vector3d(n.x(), n.y(), 1.0);
+  Eigen::Vector3d ray = rayAt(w, u, v);
   double t = -cam.translation().z() / ray.z();
   return cam.translation() + t * ray;
 }
@@ -66,12 +88,11 @@ TEST(SimCamera, MarkersLandWhereTheCameraModelProjectsThem) {
     std::vector<Eigen::Vector3d> points;
     for (double u : {18.0, 104.0, 190.0})
       for (double v : {16.0, 80.0, 144.0}) {
-        Eigen::Vector2d n = pixelToNormalised({u, v});
-        double depth = 500 + 25 * points.size();
-        Eigen::Vector3d ray = cam.linear() * Eigen::Vector3d(n.x(), n.y(), 1.0);
+        double depth = 500 + 25 * points.size();   // along the ray (mm)
+        Eigen::Vector3d ray = rayAt(probe, u, v);    // unit, world frame
         double z0 = cam.translation().z();
         if (z0 + ray.z() * depth < 40) depth = (40 - z0) / ray.z();   // stay above the floor
-        points.push_back(cam * Eigen::Vector3d(n.x() * depth, n.y() * depth, depth));
+        points.push_back(cam.translation() + depth * ray);
       }
     for (const auto& p : points) s.markers.push_back({p.x(), p.y(), p.z(), 6.0, {1.0, 0.0, 0.0}});
     World w(s);

@@ -6,8 +6,10 @@ find_library(HAKOBU_MUJOCO_LIB mujoco)
 find_library(HAKOBU_OSMESA_LIB OSMesa)
 find_path(HAKOBU_MUJOCO_INCLUDE mujoco/mujoco.h)
 if(HAKOBU_MUJOCO_LIB AND HAKOBU_OSMESA_LIB AND HAKOBU_MUJOCO_INCLUDE)
-  set(sim_deps hakobu_msg hakobu_hal Eigen3::Eigen ${HAKOBU_MUJOCO_LIB} ${HAKOBU_OSMESA_LIB})
-  foreach(lib hakobu_control hakobu_host hakobu_log hakobu_config hakobu_vision hakobu_vision_object
+  # The simulator's geometry is the project's own: camera model (vision) and
+  # head/leg kinematics (control), always linked.
+  set(sim_deps hakobu_msg hakobu_hal hakobu_vision hakobu_control Eigen3::Eigen ${HAKOBU_MUJOCO_LIB} ${HAKOBU_OSMESA_LIB})
+  foreach(lib hakobu_host hakobu_log hakobu_config hakobu_vision_object
               hakobu_cognition_object hakobu_locomotion_object)
     if(TARGET ${lib})
       list(APPEND sim_deps ${lib})

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <ctime>
 #include <stdexcept>
+#include <string>
 
 #include "tools/sim/robot_geometry.h"
 
@@ -14,6 +15,16 @@ namespace hakobu::sim {
 namespace {
 
 constexpr int kW = ers7::kImageWidth, kH = ers7::kImageHeight;
+
+// The undistorted normalised coordinates seen at image point uv, through the
+// project's camera model (vision::CameraModel).
+Eigen::Vector2d pixelToNormalised(const Eigen::Vector2d& uv) {
+  Eigen::Vector2d n;
+  if (!cameraModel().imageToNormalized(uv, &n))
+    throw std::runtime_error("sim camera: the camera model cannot undistort image point (" +
+                             std::to_string(uv.x()) + ", " + std::to_string(uv.y()) + ")");
+  return n;
+}
 
 // Normalised coordinates reached by the image border, with a margin.
 void borderExtent(double& max_x, double& max_y) {
@@ -166,8 +177,9 @@ Camera::Camera(World& world, const CameraEffects& fx, std::uint64_t seed, double
         }
       }
       // Vignetting and corner colour follow the distance from the principal point.
-      double dx = (u + 0.5 - ers7::kCamera.cx - ers7::kPixelCornerOffset) / (kW / 2.0);
-      double dy = (v + 0.5 - ers7::kCamera.cy - ers7::kPixelCornerOffset) / (kW / 2.0);
+      const Eigen::Vector2d pp = cameraModel().principalPoint();
+      double dx = (u + 0.5 - pp.x()) / (kW / 2.0);
+      double dy = (v + 0.5 - pp.y()) / (kW / 2.0);
       double r2 = (dx * dx + dy * dy) / (1.0 + (static_cast<double>(kH) * kH) / (kW * kW));
       std::size_t p = static_cast<std::size_t>(v) * kW + u;
       im.vignette[p] = static_cast<float>(r2);

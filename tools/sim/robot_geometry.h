@@ -1,27 +1,31 @@
-// ERS-7 forward kinematics from the DH tables in hal/ers7/robot.h, for the
-// simulator's model generation, leg animation and stance (host only).
+// The simulator's view of the ERS-7 geometry.  All kinematics and camera
+// formulas are the project's own (control/head_kinematics.h,
+// control/leg_kinematics.h, control/dh.h, vision/camera_model.h); this file
+// only adds what the simulator needs on top: the stance it stands the body
+// in and the default posture (host only).
 #pragma once
 
 #include <Eigen/Geometry>
-#include <array>
 
+#include "control/dh.h"
+#include "control/head_kinematics.h"
 #include "hal/ers7/robot.h"
+#include "vision/camera_model.h"
 
 namespace hakobu::sim {
 
 using Pose3 = Eigen::Isometry3d;   // lengths in mm
+using control::dhTransform;        // one standard DH link (MJCF generation)
 
-// One standard DH link: Rz(theta + q) Tz(d) Tx(a) Rx(alpha).
-Pose3 dhTransform(const ers7::DHLink& l, double q = 0.0);
+// The camera's pose in the body frame (control::bodyFromCamera): z the
+// optical axis, x image right, y image down.
+inline Pose3 cameraInBody(double tilt, double pan, double nod) {
+  return control::bodyFromCamera(control::HeadAngles{tilt, pan, nod});
+}
 
-// Frames of the head chain in the body frame: [0] after the fixed link (tilt
-// axis), [1] tilt, [2] pan, [3] nod, [4] camera (z the optical axis).
-std::array<Pose3, 5> headFrames(double tilt, double pan, double nod);
-inline Pose3 cameraInBody(double tilt, double pan, double nod) { return headFrames(tilt, pan, nod)[4]; }
-
-// Frames of one leg in the body frame: [0] fixed (shoulder), [1] rotator,
-// [2] elevator (knee), [3] knee link end (paw contact point).
-std::array<Pose3, 4> legFrames(ers7::Leg leg, const double q[3]);
+// The ERS-7 camera model at 208x160 (vision::CameraModel, hakobu's pixel
+// convention: origin at the top-left pixel's corner).
+const vision::CameraModel& cameraModel();
 
 // How the body stands on its paws for these leg angles (all 12, ers7 leg
 // order): height of the body origin above the floor and pitch (nose up
@@ -36,18 +40,5 @@ Stance stanceFor(const double legs_rad[12]);
 // The default standing posture the simulator and the importers assume when
 // nothing else is known (rotator, elevator, knee per leg, radians).
 extern const double kDefaultStanceRad[12];
-
-// Pinhole + radial-tangential model at 208x160 with hakobu's pixel
-// convention (origin at the top-left pixel's corner).  Normalised
-// coordinates are x = X/Z, y = Y/Z in the camera frame (x image right,
-// y image down, z optical axis).
-Eigen::Vector2d distortNormalised(const Eigen::Vector2d& n);
-Eigen::Vector2d undistortNormalised(const Eigen::Vector2d& d);
-Eigen::Vector2d normalisedToPixel(const Eigen::Vector2d& n);   // distorts
-Eigen::Vector2d pixelToNormalised(const Eigen::Vector2d& px);  // undistorts
-
-// Camera-frame axes in terms of the DH camera frame: which DH axis is image
-// right and which is image down (checked in the tests against robot.h's words).
-Eigen::Matrix3d imageAxesInDhCamera();
 
 }  // namespace hakobu::sim

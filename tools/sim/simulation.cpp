@@ -316,8 +316,8 @@ msg::GroundTruth Simulation::truth() const {
                       b.y_mm + std::sin(b.theta_rad) * ox + std::cos(b.theta_rad) * oy, bs.height_mm);
     Eigen::Vector3d q = cw * p;
     if (q.z() <= 10) continue;
-    Eigen::Vector2d px = normalisedToPixel({q.x() / q.z(), q.y() / q.z()});
-    if (px.x() >= 0 && px.y() >= 0 && px.x() < ers7::kImageWidth && px.y() < ers7::kImageHeight) {
+    Eigen::Vector2d px;
+    if (cameraModel().rayToImage(q, &px) == vision::ProjectStatus::kOk && cameraModel().inImage(px)) {
       g.flags |= msg::GroundTruth::kBoxVisible;
       break;
     }
