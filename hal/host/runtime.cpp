@@ -8,7 +8,11 @@ namespace {
 bool same(const char* a, const char* b) { return std::strcmp(a, b) == 0; }
 }  // namespace
 
-Runtime::~Runtime() {
+Runtime::~Runtime() { unbindAll(); }
+
+void Runtime::unbindAll() {
+  if (unbound_) return;
+  unbound_ = true;
   for (ConnectionInfo& c : connections_) {
     c.subject->bind(nullptr);
     c.observer->bind(nullptr);
@@ -216,6 +220,8 @@ bool Runtime::destroy() {
   if (state_ != State::kStopped && state_ != State::kInitialized) return false;
   for (hal::Object* o : objects_) o->doDestroy();
   state_ = State::kDestroyed;
+  // Destroyed objects may go away before the runtime does: let go of their ports now.
+  unbindAll();
   return true;
 }
 

@@ -109,8 +109,12 @@ class Runtime : public hal::Transport {
   bool init(const hal::Clock& clock);
   bool start();
   bool stop();
-  bool destroy();
+  bool destroy();   // also unbinds every port, so objects may die before the runtime
   State state() const { return state_; }
+
+  // Lets go of every port this runtime bound (idempotent).  Call it before
+  // destroying objects that outlive neither a destroy() nor the runtime.
+  void unbindAll();
 
   // The loops' interface: deliver the oldest queued message (in send order
   // across all queues); false when none is queued or the runtime is not started.
@@ -134,6 +138,7 @@ class Runtime : public hal::Transport {
   void assertReady(hal::Port& observer) override;
 
  private:
+  bool unbound_ = false;
   struct Route {
     std::size_t connection;
     std::size_t queue;

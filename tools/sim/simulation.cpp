@@ -84,6 +84,8 @@ Simulation::Simulation(const Scenario& scenario, const SimOptions& options)
 
 Simulation::~Simulation() {
   finish();
+  // comm_ and console_ die before runtime_ (member order): unbind first.
+  if (runtime_) runtime_->unbindAll();
 }
 
 host::Runtime& Simulation::runtime() { return *runtime_; }
