@@ -170,7 +170,8 @@ TEST(SimDemo, ShortRunWritesEverything) {
   ASSERT_NE(at, std::string::npos);
   ASSERT_EQ(std::sscanf(text.c_str() + at, "time: %lf s simulated, %lf s wall", &sim_s, &wall_s), 2) << text;
   EXPECT_NEAR(sim_s, 3.0, 0.1);
-  EXPECT_GT(wall_s, 0.0);
+  EXPECT_GT(r.facts.wall_s, 0.0);   // printed to 0.1 s: a fast run prints 0.0
+  EXPECT_NEAR(wall_s, r.facts.wall_s, 0.051);
   EXPECT_FALSE(r.facts.phases.empty());   // the request reached the Pilot
   if (std::system(("rm -rf '" + o.out_dir + "'").c_str()) != 0) ADD_FAILURE() << "cleanup";
 }
