@@ -61,30 +61,15 @@ static int runLines(int argc, char** argv) {
   const char *tm = nullptr, *col = nullptr, *png = nullptr, *raw = nullptr, *overlay = nullptr,
              *colors = nullptr;
   bool json = false;
-  for (int i = 1; i < argc; ++i) {
-    auto value = [&](const char*& dst) {
-      if (i + 1 >= argc) return false;
-      dst = argv[++i];
-      return true;
-    };
-    const char* a = argv[i];
-    bool ok = true;
-    if (!std::strcmp(a, "--tm")) ok = value(tm);
-    else if (!std::strcmp(a, "--col")) ok = value(col);
-    else if (!std::strcmp(a, "--yuv-png")) ok = value(png);
-    else if (!std::strcmp(a, "--band-raw")) ok = value(raw);
-    else if (!std::strcmp(a, "--overlay")) ok = value(overlay);
-    else if (!std::strcmp(a, "--colors")) ok = value(colors);
-    else if (!std::strcmp(a, "--json")) json = true;
-    else {
-      std::fprintf(stderr, "hakobu lines: unknown argument '%s'\n", a);
-      return usage(stderr);
-    }
-    if (!ok) {
-      std::fprintf(stderr, "hakobu lines: %s needs a value\n", a);
-      return 2;
-    }
-  }
+  const cli::Option opts[] = {
+      {"--tm", &tm, nullptr},
+      {"--col", &col, nullptr},
+      {"--yuv-png", &png, nullptr},
+      {"--band-raw", &raw, nullptr},
+      {"--overlay", &overlay, nullptr},
+      {"--colors", &colors, nullptr},
+      {"--json", nullptr, &json}};
+  if (!cli::parseOptions("lines", argc, argv, opts)) return usage(stderr);
   if (!tm || !col || (!png == !raw)) {
     std::fprintf(stderr, "hakobu lines: need --tm, --col and one of --yuv-png/--band-raw\n");
     return usage(stderr);

@@ -26,29 +26,14 @@ static int runSegment(int argc, char** argv) {
   if (cli::wantsHelp(argc, argv)) return usage(stdout);
   const char *tm = nullptr, *col = nullptr, *png = nullptr, *raw = nullptr, *out = nullptr;
   bool stats = false;
-  for (int i = 1; i < argc; ++i) {
-    auto value = [&](const char*& dst) {
-      if (i + 1 >= argc) return false;
-      dst = argv[++i];
-      return true;
-    };
-    const char* a = argv[i];
-    bool ok = true;
-    if (!std::strcmp(a, "--tm")) ok = value(tm);
-    else if (!std::strcmp(a, "--col")) ok = value(col);
-    else if (!std::strcmp(a, "--yuv-png")) ok = value(png);
-    else if (!std::strcmp(a, "--band-raw")) ok = value(raw);
-    else if (!std::strcmp(a, "--out")) ok = value(out);
-    else if (!std::strcmp(a, "--stats")) stats = true;
-    else {
-      std::fprintf(stderr, "hakobu segment: unknown argument '%s'\n", a);
-      return usage(stderr);
-    }
-    if (!ok) {
-      std::fprintf(stderr, "hakobu segment: %s needs a value\n", a);
-      return 2;
-    }
-  }
+  const cli::Option opts[] = {
+      {"--tm", &tm, nullptr},
+      {"--col", &col, nullptr},
+      {"--yuv-png", &png, nullptr},
+      {"--band-raw", &raw, nullptr},
+      {"--out", &out, nullptr},
+      {"--stats", nullptr, &stats}};
+  if (!cli::parseOptions("segment", argc, argv, opts)) return usage(stderr);
   if (!tm || !col || (!png == !raw) || (!out && !stats)) {
     std::fprintf(stderr, "hakobu segment: need --tm, --col, one of --yuv-png/--band-raw, and --out\n");
     return usage(stderr);

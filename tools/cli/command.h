@@ -9,6 +9,8 @@
 // argument at fault, and returns the process exit status (0 success).
 #pragma once
 
+#include <cstddef>
+
 namespace hakobu::cli {
 
 using CommandFn = int (*)(int argc, char** argv);
@@ -25,6 +27,22 @@ bool registerCommand(Command* c);
 
 // True when argv holds -h or --help.
 bool wantsHelp(int argc, char** argv);
+
+// One command-line option: "--name VALUE" (value set) or a "--name" flag
+// (flag set).
+struct Option {
+  const char* name;
+  const char** value;
+  bool* flag;
+};
+
+// Parses argv[1..] against opts.  An unknown argument or an option missing
+// its value is reported on stderr as "hakobu COMMAND: ..." and gives false.
+bool parseOptions(const char* command, int argc, char** argv, const Option* opts, std::size_t n);
+template <std::size_t N>
+bool parseOptions(const char* command, int argc, char** argv, const Option (&opts)[N]) {
+  return parseOptions(command, argc, argv, opts, N);
+}
 
 }  // namespace hakobu::cli
 

@@ -23,6 +23,27 @@ bool wantsHelp(int argc, char** argv) {
   return false;
 }
 
+bool parseOptions(const char* command, int argc, char** argv, const Option* opts, std::size_t n) {
+  for (int i = 1; i < argc; ++i) {
+    const Option* o = nullptr;
+    for (std::size_t k = 0; k < n && !o; ++k)
+      if (std::strcmp(argv[i], opts[k].name) == 0) o = &opts[k];
+    if (!o) {
+      std::fprintf(stderr, "hakobu %s: unknown argument '%s'\n", command, argv[i]);
+      return false;
+    }
+    if (o->flag) {
+      *o->flag = true;
+    } else if (i + 1 < argc) {
+      *o->value = argv[++i];
+    } else {
+      std::fprintf(stderr, "hakobu %s: %s needs a value\n", command, argv[i]);
+      return false;
+    }
+  }
+  return true;
+}
+
 static void usage(std::FILE* out) {
   std::fprintf(out,
                "usage: hakobu COMMAND [ARGS]\n"
