@@ -4,10 +4,26 @@
 #pragma once
 
 #include <cstdint>
+#include <climits>
 
 namespace hakobu::vision::fx {
 
 constexpr std::int32_t kPiQ12 = 12868;        // pi in 1/4096 rad
+
+// Prefix sums of pixel indices for run statistics without multiplication:
+// sum[k] = 0 + 1 + ... + (k-1), sum_sq[k] = 0 + 1 + ... + (k-1)^2, k <= kMax.
+struct PrefixSums {
+  static constexpr int kMax = 240;   // SegmentBuffers::kMaxWidth
+  std::uint32_t sum[kMax + 1];
+  std::uint32_t sum_sq[kMax + 1];
+  constexpr PrefixSums() : sum(), sum_sq() {
+    for (std::uint32_t k = 1; k <= kMax; ++k) {
+      sum[k] = sum[k - 1] + (k - 1);
+      sum_sq[k] = sum_sq[k - 1] + (k - 1) * (k - 1);
+    }
+  }
+};
+inline constexpr PrefixSums kPrefix{};
 constexpr std::int32_t kOneQ14 = 16384;
 
 // floor(sqrt(v)).
@@ -26,10 +42,18 @@ inline std::uint32_t isqrt64(std::uint64_t v) {
   return static_cast<std::uint32_t>(res);
 }
 
-// floor(a / b) for b > 0.
+// floor(a / b) for b > 0.  In 32 bits when both fit (a 64-bit division is
+// a library call on the R7000); one division, the remainder by multiplying.
 inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
+  if (a == static_cast<std::int32_t>(a) && b == static_cast<std::int32_t>(b)) {
+    const std::int32_t a32 = static_cast<std::int32_t>(a), b32 = static_cast<std::int32_t>(b);
+    if (a32 != INT32_MIN) {
+      const std::int32_t q = a32 / b32;
+      return (q * b32 != a32 && a32 < 0) ? q - 1 : q;
+    }
+  }
   const std::int64_t q = a / b;
-  return (a % b != 0 && a < 0) ? q - 1 : q;
+  return (q * b != a && a < 0) ? q - 1 : q;
 }
 inline std::int32_t floorDiv32(std::int32_t a, std::int32_t b) {
   const std::int32_t q = a / b;

@@ -10,6 +10,9 @@ namespace {
 using fx::floorDiv;
 
 inline std::int64_t ceilDiv(std::int64_t a, std::int64_t b) { return -floorDiv(-a, b); }
+// floor(v / 2^14): an arithmetic shift (floorDiv by a power of two without
+// the 64-bit division, a library call on the R7000).
+inline std::int64_t floorQ14(std::int64_t v) { return v >> 14; }
 inline std::int32_t absi(std::int32_t v) { return v < 0 ? -v : v; }
 inline std::int64_t absl(std::int64_t v) { return v < 0 ? -v : v; }
 
@@ -56,25 +59,30 @@ inline void runSpan(const LinePiece& p, const Run& r, std::int32_t& xa, std::int
   clipLinear(a, b, -hw, hw, xa, xb);
 }
 
-inline std::int64_t sumSq(std::int64_t a, std::int64_t b) {   // sum of x^2, x = a..b
-  auto f = [](std::int64_t k) { return k * (k + 1) * (2 * k + 1) / 6; };
-  return f(b) - (a > 0 ? f(a - 1) : 0);
-}
-
 void accumulate(const SegmentBuffers& seg, LinePiece& p) {
-  p.n = p.sx = p.sy = p.sxx = p.syy = p.sxy = 0;
   const Region& g = seg.regions[p.region];
+  if (p.band_hw_q8 == 0) {   // the whole region: its own moments are these sums
+    p.n = g.area;
+    p.sx = g.sum_x;
+    p.sy = g.sum_y;
+    p.sxx = g.sum_xx;
+    p.syy = g.sum_yy;
+    p.sxy = g.sum_xy;
+    return;
+  }
+  p.n = p.sx = p.sy = p.sxx = p.syy = p.sxy = 0;
   for (std::uint16_t i = g.first_run; i != Run::kNone; i = seg.runs[i].next) {
     const Run& r = seg.runs[i];
     std::int32_t xa, xb;
     runSpan(p, r, xa, xb);
     if (xa > xb) continue;
-    const std::int64_t n = xb - xa + 1, y = r.y;
-    const std::int64_t sx = (std::int64_t{xa} + xb) * n / 2;
+    // One run's sums fit 32 bits (x, y < 240): n*y*y < 240^3.
+    const std::uint32_t n = static_cast<std::uint32_t>(xb - xa + 1), y = r.y;
+    const std::uint32_t sx = fx::kPrefix.sum[xb + 1] - fx::kPrefix.sum[xa];
     p.n += n;
     p.sx += sx;
     p.sy += n * y;
-    p.sxx += sumSq(xa, xb);
+    p.sxx += fx::kPrefix.sum_sq[xb + 1] - fx::kPrefix.sum_sq[xa];
     p.syy += n * y * y;
     p.sxy += sx * y;
   }
@@ -109,16 +117,24 @@ inline void projection(const LinePiece& p, int y, std::int64_t& a, std::int64_t&
   a = std::int64_t{128 - p.cx_q8} * p.c_q14 + std::int64_t{256 * y + 128 - p.cy_q8} * p.s_q14;
 }
 
-// Pixel area of the piece beyond sign*t = t0 (1/256 px^2).  A pixel counts
-// by the fraction of its square beyond, approximated by a ramp over its
-// projected size h = |c| + |s|, so the estimate does not alias with the
-// pixel lattice.
-std::int64_t areaBeyond(const SegmentBuffers& seg, const LinePiece& p, int sign, std::int32_t t0_q8) {
-  std::int64_t area = 0;
+// Pixel areas of the piece beyond sign*t = t0[k] (1/256 px^2), for K
+// thresholds in one walk over the runs.  A pixel counts by the fraction of
+// its square beyond, approximated by a ramp over its projected size
+// h = |c| + |s|, so the estimate does not alias with the pixel lattice.
+template <int K>
+void areasBeyond(const SegmentBuffers& seg, const LinePiece& p, int sign, const std::int32_t (&t0_q8)[K],
+                 std::int64_t (&area)[K]) {
   const Region& g = seg.regions[p.region];
   const std::int64_t big = std::int64_t{1} << 50;
   const std::int64_t h = (std::int64_t{absi(p.c_q14)} + absi(p.s_q14)) * 256;   // 1/2^22 px
-  const std::int64_t t0 = std::int64_t{t0_q8} * 16384;
+  // |a + b*x - t0| < h/2 <= 2^23 where the ramp applies, so its quotient is
+  // exact in 32 bits (a 64-bit division is a library call on the R7000).
+  const std::int32_t h32 = static_cast<std::int32_t>(h);
+  std::int64_t t0[K];
+  for (int k = 0; k < K; ++k) {
+    t0[k] = std::int64_t{t0_q8[k]} * 16384;
+    area[k] = 0;
+  }
   for (std::uint16_t i = g.first_run; i != Run::kNone; i = seg.runs[i].next) {
     const Run& r = seg.runs[i];
     std::int32_t xa, xb;
@@ -130,14 +146,16 @@ std::int64_t areaBeyond(const SegmentBuffers& seg, const LinePiece& p, int sign,
       a = -a;
       b = -b;
     }
-    std::int32_t fa = xa, fb = xb;   // wholly beyond: t >= t0 + h/2
-    clipLinear(a, b, t0 + h / 2, big, fa, fb);
-    if (fa <= fb) area += std::int64_t{fb - fa + 1} * 256;
-    std::int32_t ra = xa, rb = xb;   // partly beyond
-    clipLinear(a, b, t0 - h / 2 + 1, t0 + h / 2 - 1, ra, rb);
-    for (std::int32_t x = ra; x <= rb; ++x) area += ((a + b * x - t0) * 256) / h + 128;
+    for (int k = 0; k < K; ++k) {
+      std::int32_t fa = xa, fb = xb;   // wholly beyond: t >= t0 + h/2
+      clipLinear(a, b, t0[k] + h / 2, big, fa, fb);
+      if (fa <= fb) area[k] += std::int64_t{fb - fa + 1} * 256;
+      std::int32_t ra = xa, rb = xb;   // partly beyond
+      clipLinear(a, b, t0[k] - h / 2 + 1, t0[k] + h / 2 - 1, ra, rb);
+      for (std::int32_t x = ra; x <= rb; ++x)
+        area[k] += static_cast<std::int32_t>((a + b * x - t0[k]) * 256) / h32 + 128;
+    }
   }
-  return area;
 }
 
 // Extreme projections of the piece's pixel centres (1/256 px).
@@ -152,8 +170,8 @@ void extent(const SegmentBuffers& seg, const LinePiece& p, std::int32_t& lo, std
     if (xa > xb) continue;
     std::int64_t a, b;
     projection(p, r.y, a, b);
-    const std::int32_t ta = static_cast<std::int32_t>(floorDiv(a + b * xa, 16384));
-    const std::int32_t tb = static_cast<std::int32_t>(floorDiv(a + b * xb, 16384));
+    const std::int32_t ta = static_cast<std::int32_t>(floorQ14(a + b * xa));
+    const std::int32_t tb = static_cast<std::int32_t>(floorQ14(a + b * xb));
     const std::int32_t mn = ta < tb ? ta : tb, mx = ta < tb ? tb : ta;
     if (mn < lo) lo = mn;
     if (mx > hi) hi = mx;
@@ -173,8 +191,12 @@ std::int32_t endAlong(const SegmentBuffers& seg, const LinePiece& p, int sign, s
   const std::int32_t slab = 4 * 256;
   const std::int32_t floor_t = mid - (e - mid);   // the far end, roughly
   if (t_in - slab < floor_t) return sign * (e + 128);
-  const std::int64_t a0 = areaBeyond(seg, p, sign, t_in);
-  const std::int64_t a1 = areaBeyond(seg, p, sign, t_in - slab);
+  // Areas beyond t_in, t_in - slab and the middle, in one walk.
+  const std::int32_t ts[3] = {t_in, t_in - slab, mid};
+  std::int64_t areas[3];
+  areasBeyond(seg, p, sign, ts, areas);
+  const std::int64_t a0 = areas[0];
+  const std::int64_t a1 = areas[1];
   const std::int64_t s1 = a1 - a0;                 // 1/256 px^2
   if (s1 <= 0) return sign * (e + 128);
   // Width taper (perspective) from the two halves of the piece, which is
@@ -183,7 +205,7 @@ std::int32_t endAlong(const SegmentBuffers& seg, const LinePiece& p, int sign, s
   std::int64_t g_q16 = 0;
   const std::int64_t half = e - mid;   // 1/256 px
   if (half > 8 * 256) {
-    const std::int64_t a_plus = areaBeyond(seg, p, sign, mid);
+    const std::int64_t a_plus = areas[2];
     const std::int64_t a_minus = p.n * 256 - a_plus;
     g_q16 = (a_plus - a_minus) * 65536 * 256 / (half * half);
   }
@@ -293,6 +315,12 @@ void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t 
   std::int32_t reach = static_cast<std::int32_t>(fx::isqrt64(std::uint64_t(bw * bw + bh * bh))) / 2 + 2;
   if (reach > half - 1) reach = half - 1;
   const int bin_lo = half - reach, bin_hi = half + reach;   // inclusive
+  // A sample is at most (bw, bh) * 128 / 256 px from the box centre, so
+  // |rho| <= diagonal / 2 * |(c, s)| / 4096 + 1 < reach (|(c, s)| exceeds
+  // 4096 by rounding only): every vote lands in [bin_lo, bin_hi].  And no
+  // bin can saturate with fewer samples than 0xFFFF.  Then the vote needs
+  // neither check (the checked loop is kept for regions beyond that).
+  const bool exact_bins = reach < half - 1 && g.area < 0xFFFF;
   LinePiece used[8];
   int num_used = 0;
   for (int iter = 0; iter < prm.max_peel && num_used < 8; ++iter) {
@@ -310,10 +338,16 @@ void peelRegion(const SegmentBuffers& seg, const LineParams& prm, std::uint16_t 
         if (taken) continue;
         ++samples;
         const std::int32_t dx = px - ox, dy = py - oy;
-        for (int k = 0; k < LineBuffers::kAngles; ++k) {
-          const std::int32_t rho = (dx * dirs.c[k] + dy * dirs.s[k]) >> 20;   // px
-          const int bin = rho + half;
-          if (bin >= bin_lo && bin <= bin_hi && out.hough[k][bin] < 0xFFFF) ++out.hough[k][bin];
+        if (exact_bins) {
+          std::uint16_t* bins = &out.hough[0][half];
+          for (int k = 0; k < LineBuffers::kAngles; ++k, bins += LineBuffers::kRhoBins)
+            ++bins[(dx * dirs.c[k] + dy * dirs.s[k]) >> 20];
+        } else {
+          for (int k = 0; k < LineBuffers::kAngles; ++k) {
+            const std::int32_t rho = (dx * dirs.c[k] + dy * dirs.s[k]) >> 20;   // px
+            const int bin = rho + half;
+            if (bin >= bin_lo && bin <= bin_hi && out.hough[k][bin] < 0xFFFF) ++out.hough[k][bin];
+          }
         }
       }
     }
@@ -393,15 +427,15 @@ std::int32_t axisAngleDiff(const LinePiece& a, const LinePiece& b) {
 }
 
 void endPoint(const LinePiece& p, std::int32_t t_q8, std::int32_t& x, std::int32_t& y) {
-  x = p.cx_q8 + static_cast<std::int32_t>(floorDiv(std::int64_t{t_q8} * p.c_q14 + 8192, 16384));
-  y = p.cy_q8 + static_cast<std::int32_t>(floorDiv(std::int64_t{t_q8} * p.s_q14 + 8192, 16384));
+  x = p.cx_q8 + static_cast<std::int32_t>(floorQ14(std::int64_t{t_q8} * p.c_q14 + 8192));
+  y = p.cy_q8 + static_cast<std::int32_t>(floorQ14(std::int64_t{t_q8} * p.s_q14 + 8192));
 }
 
 // Signed projection of a point on p's axis, and its distance from the axis (1/256 px).
 void relate(const LinePiece& p, std::int32_t x, std::int32_t y, std::int32_t& t, std::int32_t& d) {
   const std::int64_t dx = x - p.cx_q8, dy = y - p.cy_q8;
-  t = static_cast<std::int32_t>(floorDiv(dx * p.c_q14 + dy * p.s_q14, 16384));
-  d = static_cast<std::int32_t>(floorDiv(-dx * p.s_q14 + dy * p.c_q14, 16384));
+  t = static_cast<std::int32_t>(floorQ14(dx * p.c_q14 + dy * p.s_q14));
+  d = static_cast<std::int32_t>(floorQ14(-dx * p.s_q14 + dy * p.c_q14));
 }
 
 // Joins collinear pieces of one colour across gaps and occluders.

@@ -3,22 +3,13 @@
 #include <cstring>
 
 #include "hal/ers7/robot.h"
+#include "vision/fixed_math.h"
 
 namespace hakobu::vision {
 namespace {
 
-// kSum[k] = 0 + 1 + ... + (k-1); kSumSq[k] = 0 + 1 + ... + (k-1)^2.
-struct PrefixSums {
-  std::uint32_t sum[SegmentBuffers::kMaxWidth + 1];
-  std::uint32_t sum_sq[SegmentBuffers::kMaxWidth + 1];
-  constexpr PrefixSums() : sum(), sum_sq() {
-    for (std::uint32_t k = 1; k <= SegmentBuffers::kMaxWidth; ++k) {
-      sum[k] = sum[k - 1] + (k - 1);
-      sum_sq[k] = sum_sq[k - 1] + (k - 1) * (k - 1);
-    }
-  }
-};
-constexpr PrefixSums kPrefix;
+using fx::kPrefix;
+static_assert(fx::PrefixSums::kMax >= SegmentBuffers::kMaxWidth, "prefix sums cover a row");
 
 inline std::uint16_t findRoot(Run* runs, std::uint16_t i) {
   while (runs[i].parent != i) {
@@ -68,15 +59,20 @@ inline std::uint32_t load32(const std::uint8_t* p) {
   return w;
 }
 
-// Four pixels from one word of each plane (little-endian byte order): the
-// table index ((Y >> 4) << 12) | ((U >> 2) << 6) | (V >> 2) by shifts and
-// masks, three loads instead of twelve.
+// Eight pixels from two words of each plane (little-endian byte order).
+// The table index ((Y >> 4) << 12) | ((U >> 2) << 6) | (V >> 2) is built for
+// two pixels at once in the two halves of a word: the even bytes (0, 2) by
+// masking and shifting each plane's word once, the odd bytes (1, 3) the same
+// way; then each half is one table load.  Per pixel about four ALU
+// operations, a load and a store.
 inline void classify4(const std::uint8_t* cells, std::uint32_t wy, std::uint32_t wu, std::uint32_t wv,
                       std::uint8_t* dst) {
-  dst[0] = cells[((wy & 0xF0u) << 8) | ((wu & 0xFCu) << 4) | ((wv & 0xFCu) >> 2)];
-  dst[1] = cells[(wy & 0xF000u) | ((wu >> 4) & 0xFC0u) | ((wv >> 10) & 0x3Fu)];
-  dst[2] = cells[((wy >> 8) & 0xF000u) | ((wu >> 12) & 0xFC0u) | ((wv >> 18) & 0x3Fu)];
-  dst[3] = cells[((wy >> 16) & 0xF000u) | ((wu >> 20) & 0xFC0u) | (wv >> 26)];
+  const std::uint32_t even = ((wy & 0x00F000F0u) << 8) | ((wu & 0x00FC00FCu) << 4) | ((wv & 0x00FC00FCu) >> 2);
+  const std::uint32_t odd = (wy & 0xF000F000u) | ((wu & 0xFC00FC00u) >> 4) | ((wv & 0xFC00FC00u) >> 10);
+  dst[0] = cells[even & 0xFFFFu];
+  dst[1] = cells[odd & 0xFFFFu];
+  dst[2] = cells[even >> 16];
+  dst[3] = cells[odd >> 16];
 }
 
 inline std::uint8_t classify1(const std::uint8_t* cells, std::uint8_t y, std::uint8_t u, std::uint8_t v) {
@@ -101,6 +97,11 @@ bool classify(const ColorTable& table, const YuvView& im, SegmentBuffers& out) {
     const std::uint8_t* pv = im.v + y * im.stride_v;
     int x = 0;
     if (words)
+      for (; x + 8 <= w; x += 8) {
+        classify4(cells, load32(py + x), load32(pu + x), load32(pv + x), dst + x);
+        classify4(cells, load32(py + x + 4), load32(pu + x + 4), load32(pv + x + 4), dst + x + 4);
+      }
+    if (words)
       for (; x + 4 <= w; x += 4) classify4(cells, load32(py + x), load32(pu + x), load32(pv + x), dst + x);
     for (; x < w; ++x) dst[x] = classify1(cells, py[x], pu[x], pv[x]);
     dst += w;
@@ -112,21 +113,28 @@ void encodeRuns(SegmentBuffers& buf) {
   const int w = buf.width;
   std::uint32_t n = 0;
   buf.runs_dropped = 0;
-  const std::uint8_t* row = buf.classes;
+  std::uint8_t* row = buf.classes;
   for (int y = 0; y < buf.height; ++y, row += w) {
     buf.row_first[y] = static_cast<std::uint16_t>(n);
+    // A stop byte after the row (the next row's first pixel, or the
+    // padding after the last row), unlike the row's last pixel: every run
+    // ends at a change of class, and the scan needs no bound check.
+    const std::uint8_t saved = row[w];
+    row[w] = static_cast<std::uint8_t>(row[w - 1] ^ 1u);
     int x = 0;
     while (x < w) {
       const std::uint8_t c = row[x];
       const int start = x;
-      ++x;
-      // Up to a word boundary byte by byte, then four equal bytes at a time.
-      while (x < w && (x & 3) != 0 && row[x] == c) ++x;
-      if ((x & 3) == 0) {
+      // Four bytes per step, then a word at a time over long runs.
+      for (;;) {
+        if (row[x + 1] != c) { x += 1; break; }
+        if (row[x + 2] != c) { x += 2; break; }
+        if (row[x + 3] != c) { x += 3; break; }
+        if (row[x + 4] != c) { x += 4; break; }
+        x += 4;
         const std::uint32_t all = 0x01010101u * c;
-        while (x + 4 <= w && load32(row + x) == all) x += 4;
+        while (load32(row + x + 1) == all) x += 4;
       }
-      while (x < w && row[x] == c) ++x;
       if (c == 0) continue;
       if (n >= SegmentBuffers::kMaxRuns) {
         ++buf.runs_dropped;
@@ -140,6 +148,7 @@ void encodeRuns(SegmentBuffers& buf) {
       r.parent = static_cast<std::uint16_t>(n);
       ++n;
     }
+    row[w] = saved;
   }
   buf.row_first[buf.height] = static_cast<std::uint16_t>(n);
   buf.num_runs = n;
@@ -148,20 +157,28 @@ void encodeRuns(SegmentBuffers& buf) {
 void buildRegions(SegmentBuffers& buf) {
   Run* runs = buf.runs;
   // Union runs of the same class that overlap runs of the row above
-  // (4-connectivity).  The root of a set is always its first run in raster
-  // order, so regions come out ordered by their top-left run.
+  // (4-connectivity).  A parent always comes before its child in raster
+  // order and the root of a set is its first run, so regions come out
+  // ordered by their top-left run.  The merge walks both rows once, keeping
+  // the current run of each in registers and loading only the one that
+  // advances.
   for (int y = 1; y < buf.height; ++y) {
     std::uint32_t a = buf.row_first[y - 1];
     const std::uint32_t a_end = buf.row_first[y];
-    std::uint32_t b = buf.row_first[y];
+    std::uint32_t b = a_end;
     const std::uint32_t b_end = buf.row_first[y + 1];
-    while (a < a_end && b < b_end) {
-      Run& ra = runs[a];
-      Run& rb = runs[b];
-      if (ra.color == rb.color && ra.x0 < rb.x1 && rb.x0 < ra.x1) {
-        const std::uint16_t pa = findRoot(runs, static_cast<std::uint16_t>(a));
-        if (rb.parent == b) {
-          rb.parent = pa;   // b not joined yet: the usual case, and pa < a < b
+    if (a >= a_end || b >= b_end) continue;
+    const Run* ra = runs + a;
+    Run* rb = runs + b;
+    std::uint32_t a_x0 = ra->x0, a_x1 = ra->x1, a_c = ra->color;
+    std::uint32_t b_x0 = rb->x0, b_x1 = rb->x1, b_c = rb->color;
+    for (;;) {
+      if (a_c == b_c && a_x0 < b_x1 && b_x0 < a_x1) {
+        // The root of a: usually its parent already (one step).
+        std::uint16_t pa = ra->parent;
+        if (runs[pa].parent != pa) pa = findRoot(runs, pa);
+        if (rb->parent == b) {
+          rb->parent = pa;   // b not joined yet: the usual case, and pa < a < b
         } else {
           const std::uint16_t pb = findRoot(runs, static_cast<std::uint16_t>(b));
           if (pa < pb)
@@ -170,10 +187,19 @@ void buildRegions(SegmentBuffers& buf) {
             runs[pa].parent = pb;
         }
       }
-      if (ra.x1 <= rb.x1)
-        ++a;
-      else
-        ++b;
+      if (a_x1 <= b_x1) {
+        if (++a == a_end) break;
+        ++ra;
+        a_x0 = ra->x0;
+        a_x1 = ra->x1;
+        a_c = ra->color;
+      } else {
+        if (++b == b_end) break;
+        ++rb;
+        b_x0 = rb->x0;
+        b_x1 = rb->x1;
+        b_c = rb->color;
+      }
     }
   }
 
@@ -181,57 +207,60 @@ void buildRegions(SegmentBuffers& buf) {
   std::uint16_t last_of_color[ColorTable::kMaxClasses] = {};
   std::uint32_t nreg = 0;
   buf.regions_dropped = 0;
-  // Runs are visited in raster order: a run's root comes before it.
-  for (std::uint32_t i = 0; i < buf.num_runs; ++i) {
+  // Runs in raster order: a run's parent comes before it and already knows
+  // its region (the root's), so no root search is needed here.
+  const std::uint32_t num_runs = buf.num_runs;
+  for (std::uint32_t i = 0; i < num_runs; ++i) {
     Run& r = runs[i];
-    const std::uint16_t root = findRoot(runs, static_cast<std::uint16_t>(i));
+    const std::uint32_t x0 = r.x0, x1 = r.x1, y = r.y;
     Region* g;
-    if (root == i) {
+    if (r.parent == i) {
       if (nreg >= SegmentBuffers::kMaxRegions) {
         ++buf.regions_dropped;
         r.region = Run::kNone;
         r.next = Run::kNone;
         continue;
       }
+      const std::uint8_t color = r.color;
       r.region = static_cast<std::uint16_t>(nreg);
       g = &buf.regions[nreg];
       g->area = g->sum_x = g->sum_y = g->sum_xx = g->sum_yy = g->sum_xy = 0;
-      g->x_min = r.x0;
-      g->x_max = static_cast<std::uint8_t>(r.x1 - 1);
-      g->y_min = g->y_max = r.y;
-      g->color = r.color;
+      g->x_min = static_cast<std::uint8_t>(x0);
+      g->x_max = static_cast<std::uint8_t>(x1 - 1);
+      g->y_min = g->y_max = static_cast<std::uint8_t>(y);
+      g->color = color;
       g->reserved = 0;
       g->first_run = static_cast<std::uint16_t>(i);
       g->num_runs = 0;
       g->next_of_color = Run::kNone;
       g->reserved2 = static_cast<std::uint16_t>(i);   // last run while building
-      if (buf.first_of_color[r.color] == Run::kNone)
-        buf.first_of_color[r.color] = static_cast<std::uint16_t>(nreg);
+      if (buf.first_of_color[color] == Run::kNone)
+        buf.first_of_color[color] = static_cast<std::uint16_t>(nreg);
       else
-        buf.regions[last_of_color[r.color]].next_of_color = static_cast<std::uint16_t>(nreg);
-      last_of_color[r.color] = static_cast<std::uint16_t>(nreg);
+        buf.regions[last_of_color[color]].next_of_color = static_cast<std::uint16_t>(nreg);
+      last_of_color[color] = static_cast<std::uint16_t>(nreg);
       ++nreg;
     } else {
-      r.region = runs[root].region;
-      if (r.region == Run::kNone) {
+      const std::uint16_t region = runs[r.parent].region;
+      r.region = region;
+      if (region == Run::kNone) {
         r.next = Run::kNone;
         continue;
       }
-      g = &buf.regions[r.region];
+      g = &buf.regions[region];
       runs[g->reserved2].next = static_cast<std::uint16_t>(i);
       g->reserved2 = static_cast<std::uint16_t>(i);
-      if (r.x0 < g->x_min) g->x_min = r.x0;
-      if (r.x1 - 1 > g->x_max) g->x_max = static_cast<std::uint8_t>(r.x1 - 1);
-      g->y_max = r.y;
+      if (x0 < g->x_min) g->x_min = static_cast<std::uint8_t>(x0);
+      if (x1 - 1 > g->x_max) g->x_max = static_cast<std::uint8_t>(x1 - 1);
+      g->y_max = static_cast<std::uint8_t>(y);
     }
     r.next = Run::kNone;
-    const std::uint32_t n = static_cast<std::uint32_t>(r.x1 - r.x0);
-    const std::uint32_t sx = kPrefix.sum[r.x1] - kPrefix.sum[r.x0];
-    const std::uint32_t y = r.y;
+    const std::uint32_t n = x1 - x0;
+    const std::uint32_t sx = kPrefix.sum[x1] - kPrefix.sum[x0];
     g->area += n;
     g->sum_x += sx;
     g->sum_y += n * y;
-    g->sum_xx += kPrefix.sum_sq[r.x1] - kPrefix.sum_sq[r.x0];
+    g->sum_xx += kPrefix.sum_sq[x1] - kPrefix.sum_sq[x0];
     g->sum_yy += n * y * y;
     g->sum_xy += sx * y;
     ++g->num_runs;

@@ -70,7 +70,9 @@ struct SegmentBuffers {
   static constexpr std::size_t kMaxRegions = 8192;
 
   int width = 0, height = 0;                                // of the last image (px)
-  std::uint8_t classes[kMaxWidth * kMaxHeight];             // row stride = width
+  // Row stride = width.  Four bytes more than the largest image: the run
+  // encoder puts a stop byte after the last row and may read a word past it.
+  alignas(4) std::uint8_t classes[kMaxWidth * kMaxHeight + 4];
   Run runs[kMaxRuns];
   std::uint32_t num_runs = 0;
   std::uint32_t runs_dropped = 0;        // runs that did not fit (count)

@@ -26,7 +26,7 @@ struct Digest {
   }
 };
 
-constexpr std::uint32_t kExpected = 0x28759de9u;
+constexpr std::uint32_t kExpected = 0xcd8243c8u;
 
 }  // namespace
 
@@ -47,7 +47,11 @@ TEST(Digest, PipelineIsBitIdenticalAcrossMachines) {
     ASSERT_TRUE(vision::segment(*table, vision::bandView(bands.data()), *seg));
     vision::extractLines(*seg, *table, params, *lines);
     d.add(seg->classes, static_cast<std::size_t>(seg->width) * seg->height);
-    d.add(seg->runs, sizeof(vision::Run) * seg->num_runs);
+    for (std::uint32_t k = 0; k < seg->num_runs; ++k) {   // parent: union-find working state
+      vision::Run r = seg->runs[k];
+      r.parent = 0;
+      d.add(&r, sizeof r);
+    }
     d.add(seg->regions, sizeof(vision::Region) * seg->num_regions);
     d.add(&lines->num_lines, sizeof lines->num_lines);
     d.add(lines->lines, sizeof(vision::Line) * lines->num_lines);

@@ -6,7 +6,8 @@
 # (one process, one thread); endpoint accuracy of both on synthetic frames
 # with exact truth.  Frames: the synthetic benchmark set plus the real ones
 # in ../shared/data/ers7/frames when present.
-# Usage: tools/bench/vision.sh BUILD_DIR MIPS_DIR; writes build/bench/vision.json.
+# Usage: tools/bench/vision.sh BUILD_DIR MIPS_DIR; writes build/bench/vision.json
+# (BENCH_OUT=DIR: DIR/vision.json and DIR/vision/, for a run beside make bench).
 set -uo pipefail
 BUILD=${1:-build/host} MIPS=${2:-build/mipsel}
 plugin="$BUILD/lib/libhakobu_insn_count.so"
@@ -19,7 +20,8 @@ for f in "$plugin" "$host_insns" "$mips_insns" "$opencv"; do
     exit 1
   fi
 done
-work=build/bench/vision
+out=${BENCH_OUT:-build/bench}
+work=$out/vision
 mkdir -p "$work"
 rm -f "$work"/*.raw "$work"/*.txt
 data=$(cd "$(dirname "$0")/../.." && pwd)/../shared/data/ers7
@@ -48,5 +50,5 @@ if ! cmp -s "$work/mips.out" "$work/x86_hakobu.out"; then
 fi
 echo "MIPS and host results identical: $(cat "$work/mips.out")"
 "$opencv" report --mips "$work/mips.txt" --x86-hakobu "$work/x86_hakobu.txt" \
-  --x86-opencv "$work/x86_opencv.txt" --json build/bench/vision.json \
+  --x86-opencv "$work/x86_opencv.txt" --json "$out/vision.json" \
   $([ -f "$work/mips_real.txt" ] && echo --mips-real "$work/mips_real.txt") "${real[@]}"
