@@ -56,6 +56,20 @@ inline void runSpan(const LinePiece& p, const Run& r, std::int32_t& xa, std::int
                          std::int64_t{p.band_ny_q12} * (256 * std::int64_t{r.y} + 128) -
                          std::int64_t{p.band_rho_q8} * 4096;
   const std::int64_t hw = std::int64_t{p.band_hw_q8} * 4096;
+  // Wholly inside or outside the band, decided in 32 bits: |nx|, |ny| <=
+  // 4096, pixel coordinates < 240*256 and |rho| < 340*256 keep every term of
+  // d and their sum below 2^31 (as in inBand), and bands are narrower.
+  if (hw < (std::int64_t{1} << 30)) {
+    const std::int32_t a32 = static_cast<std::int32_t>(a), b32 = static_cast<std::int32_t>(b);
+    const std::int32_t hw32 = static_cast<std::int32_t>(hw);
+    const std::int32_t va = a32 + b32 * xa, vb = a32 + b32 * xb;
+    const std::int32_t vmin = va < vb ? va : vb, vmax = va < vb ? vb : va;
+    if (vmin >= -hw32 && vmax <= hw32) return;
+    if (vmax < -hw32 || vmin > hw32) {
+      xb = xa - 1;
+      return;
+    }
+  }
   clipLinear(a, b, -hw, hw, xa, xb);
 }
 
@@ -70,22 +84,29 @@ void accumulate(const SegmentBuffers& seg, LinePiece& p) {
     p.sxy = g.sum_xy;
     return;
   }
-  p.n = p.sx = p.sy = p.sxx = p.syy = p.sxy = 0;
+  // The sums fit 32 bits as the region's own do: at most 240*240 pixels,
+  // each adding less than 240^2 (the reason Region's sums are 32-bit).
+  std::uint32_t n_ = 0, sx_ = 0, sy_ = 0, sxx_ = 0, syy_ = 0, sxy_ = 0;
   for (std::uint16_t i = g.first_run; i != Run::kNone; i = seg.runs[i].next) {
     const Run& r = seg.runs[i];
     std::int32_t xa, xb;
     runSpan(p, r, xa, xb);
     if (xa > xb) continue;
-    // One run's sums fit 32 bits (x, y < 240): n*y*y < 240^3.
     const std::uint32_t n = static_cast<std::uint32_t>(xb - xa + 1), y = r.y;
     const std::uint32_t sx = fx::kPrefix.sum[xb + 1] - fx::kPrefix.sum[xa];
-    p.n += n;
-    p.sx += sx;
-    p.sy += n * y;
-    p.sxx += fx::kPrefix.sum_sq[xb + 1] - fx::kPrefix.sum_sq[xa];
-    p.syy += n * y * y;
-    p.sxy += sx * y;
+    n_ += n;
+    sx_ += sx;
+    sy_ += n * y;
+    sxx_ += fx::kPrefix.sum_sq[xb + 1] - fx::kPrefix.sum_sq[xa];
+    syy_ += n * y * y;
+    sxy_ += sx * y;
   }
+  p.n = n_;
+  p.sx = sx_;
+  p.sy = sy_;
+  p.sxx = sxx_;
+  p.syy = syy_;
+  p.sxy = sxy_;
 }
 
 // Axis from the moments: centroid, direction, eigenvalues (1/256 px^2).
@@ -146,7 +167,15 @@ void areasBeyond(const SegmentBuffers& seg, const LinePiece& p, int sign, const 
       a = -a;
       b = -b;
     }
+    const std::int64_t va = a + b * xa, vb = a + b * xb;
+    const std::int64_t vmin = va < vb ? va : vb, vmax = va < vb ? vb : va;
     for (int k = 0; k < K; ++k) {
+      // The whole run before the ramp, or wholly beyond it: no clipping.
+      if (vmax < t0[k] - h / 2 + 1) continue;
+      if (vmin >= t0[k] + h / 2) {
+        area[k] += std::int64_t{xb - xa + 1} * 256;
+        continue;
+      }
       std::int32_t fa = xa, fb = xb;   // wholly beyond: t >= t0 + h/2
       clipLinear(a, b, t0[k] + h / 2, big, fa, fb);
       if (fa <= fb) area[k] += std::int64_t{fb - fa + 1} * 256;

@@ -10,6 +10,7 @@ namespace {
 
 using fx::kPrefix;
 static_assert(fx::PrefixSums::kMax >= SegmentBuffers::kMaxWidth, "prefix sums cover a row");
+static_assert(ColorTable::kMaxClasses == 32, "run_classes has a bit per class");
 
 inline std::uint16_t findRoot(Run* runs, std::uint16_t i) {
   while (runs[i].parent != i) {
@@ -113,6 +114,8 @@ void encodeRuns(SegmentBuffers& buf) {
   const int w = buf.width;
   std::uint32_t n = 0;
   buf.runs_dropped = 0;
+  std::uint8_t keep[256];   // class -> gets runs (a table: one load per run)
+  for (int c = 0; c < 256; ++c) keep[c] = c > 0 && c < 32 && (buf.run_classes >> c & 1u);
   std::uint8_t* row = buf.classes;
   for (int y = 0; y < buf.height; ++y, row += w) {
     buf.row_first[y] = static_cast<std::uint16_t>(n);
@@ -135,7 +138,7 @@ void encodeRuns(SegmentBuffers& buf) {
         const std::uint32_t all = 0x01010101u * c;
         while (load32(row + x + 1) == all) x += 4;
       }
-      if (c == 0) continue;
+      if (!keep[c]) continue;
       if (n >= SegmentBuffers::kMaxRuns) {
         ++buf.runs_dropped;
         continue;

@@ -3,7 +3,8 @@
 //
 // Three stages, each a function over caller-owned SegmentBuffers (no heap):
 //   classify()     YUV image -> class image (one byte per pixel)
-//   encodeRuns()   class image -> runs of equal class (class 0 makes none)
+//   encodeRuns()   class image -> runs of equal class (class 0 makes none,
+//                  nor classes outside SegmentBuffers::run_classes)
 //   buildRegions() runs -> 4-connected regions of one class, with area,
 //                  bounding box, centroid and second moments
 // segment() runs all three.  Capacities are fixed; what does not fit is
@@ -69,6 +70,11 @@ struct SegmentBuffers {
   static constexpr std::size_t kMaxRuns = 16384;
   static constexpr std::size_t kMaxRegions = 8192;
 
+  // Classes that get runs and regions (bit c; class 0 never does).  All by
+  // default; a pipeline that only looks for lines of some classes sets
+  // their bits and skips the union-find and statistics of the others.  The
+  // class image is always complete.
+  std::uint32_t run_classes = ~std::uint32_t{0};
   int width = 0, height = 0;                                // of the last image (px)
   // Row stride = width.  Four bytes more than the largest image: the run
   // encoder puts a stop byte after the last row and may read a word past it.

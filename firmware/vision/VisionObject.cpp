@@ -121,6 +121,8 @@ void VisionObject::onImage(const msg::CameraFrame& frame) {
   }
   ++counters_.frames;
   msg::LineSet& out = last_;
+  // Runs and regions only of the classes lines are looked for in.
+  seg_.run_classes = config_.lines.color_mask;
   const std::uint32_t c0 = cost();
   classify(*table_, bandView(frame.data), seg_);
   const std::uint32_t c1 = cost();

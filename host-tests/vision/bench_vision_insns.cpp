@@ -4,10 +4,12 @@
 // system call the plugin watches: getpid(0x48414b42, stage); 1 lookup,
 // 2 runs, 3 regions, 4 lines, 0 everything else.
 //
-//   bench_vision_insns [--no-synthetic] [--tm FILE --col FILE RAW...]
+//   bench_vision_insns [--no-synthetic] [--all-classes] [--tm FILE --col FILE RAW...]
 // renders the synthetic benchmark frames (render.h: benchFrames) and
 // processes them with the synthetic table, then each raw band frame with
-// the given table, each frame `kRepeat` times.  Prints a digest of the
+// the given table, each frame `kRepeat` times.  Runs and regions are built
+// for the line colours only, as the Vision object does; --all-classes
+// builds them for every class.  Prints a digest of the
 // results (the same on every platform) and the frame count.
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -41,8 +43,11 @@ void digest(const void* p, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) g_digest = (g_digest ^ b[i]) * 16777619u;
 }
 
+bool g_all_classes = false;
+
 void run(const vision::ColorTable& table, const vision::LineParams& params, const std::uint8_t* bands, Work& w) {
   const vision::YuvView im = vision::bandView(bands);
+  w.seg.run_classes = g_all_classes ? ~std::uint32_t{0} : params.color_mask;
   for (int r = 0; r < kRepeat; ++r) {
     mark(1);
     vision::classify(table, im, w.seg);
@@ -67,8 +72,10 @@ int main(int argc, char** argv) {
   int frames = 0;
 
   bool synthetic = true;
-  for (int i = 1; i < argc; ++i)
+  for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-synthetic")) synthetic = false;
+    if (!std::strcmp(argv[i], "--all-classes")) g_all_classes = true;
+  }
   vtest::makeSyntheticTable(*table);
   vision::LineParams synth;
   synth.color_mask = vtest::kTapeMask;
@@ -84,7 +91,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--tm") && i + 1 < argc) tm = argv[++i];
     else if (!std::strcmp(argv[i], "--col") && i + 1 < argc) col = argv[++i];
-    else if (std::strcmp(argv[i], "--no-synthetic") != 0) raws.push_back(argv[i]);
+    else if (std::strcmp(argv[i], "--no-synthetic") != 0 && std::strcmp(argv[i], "--all-classes") != 0)
+      raws.push_back(argv[i]);
   }
   if (!raws.empty()) {
     vision::LoadError e;

@@ -110,6 +110,7 @@ struct Hakobu {
   vision::SegmentBuffers seg;
   vision::LineBuffers lines;
   void run(const Frame& f) {
+    seg.run_classes = f.params.color_mask;   // as the Vision object (and OpenCV: the line colours)
     vision::segment(*f.table, vision::bandView(f.bands.data()), seg);
     vision::extractLines(seg, *f.table, f.params, lines);
   }
@@ -278,13 +279,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_vision_opencv: unknown mode '%s'\n", mode.c_str());
     return 2;
   }
-  const char *mips = nullptr, *x86h = nullptr, *x86o = nullptr, *json = nullptr, *mips_real = nullptr;
+  const char *mips = nullptr, *x86h = nullptr, *x86o = nullptr, *json = nullptr, *mips_real = nullptr,
+             *mips_real_all = nullptr;
   for (int i = 2; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--mips")) mips = argv[++i];
     else if (!std::strcmp(argv[i], "--x86-hakobu")) x86h = argv[++i];
     else if (!std::strcmp(argv[i], "--x86-opencv")) x86o = argv[++i];
     else if (!std::strcmp(argv[i], "--json")) json = argv[++i];
     else if (!std::strcmp(argv[i], "--mips-real")) mips_real = argv[++i];
+    else if (!std::strcmp(argv[i], "--mips-real-all")) mips_real_all = argv[++i];
   }
   if (!mips || !x86h || !x86o || !json) {
     std::fprintf(stderr, "bench_vision_opencv report: need --mips, --x86-hakobu, --x86-opencv, --json\n");
@@ -350,10 +353,26 @@ int main(int argc, char** argv) {
     const double nr = 2.0 * static_cast<double>(frames.size() - synth.size());
     if (err.empty() && nr > 0) {
       const double ns = 2.0 * static_cast<double>(synth.size());
-      std::printf("    %-22s %10s %10s\n", "per frame, split:", "synthetic", "real");
+      std::map<int, double> ca;
+      std::string err_all;
+      if (mips_real_all) ca = readCounts(mips_real_all, err_all);
+      const bool all = mips_real_all && err_all.empty();
+      std::printf("    %-22s %10s %10s%s\n", "per frame, split:", "synthetic", "real",
+                  all ? "  real, regions of every class" : "");
       const char* names[4] = {"lookup", "runs", "regions", "lines"};
-      for (int st = 1; st <= 4; ++st)
-        std::printf("    %-22s %10.0f %10.0f\n", names[st - 1], (get(cm, st) - get(cr, st)) / ns, get(cr, st) / nr);
+      double seg_r = 0, seg_a = 0, tot_r = 0, tot_a = 0;
+      for (int st = 1; st <= 4; ++st) {
+        std::printf("    %-22s %10.0f %10.0f", names[st - 1], (get(cm, st) - get(cr, st)) / ns, get(cr, st) / nr);
+        if (all) std::printf(" %10.0f", get(ca, st) / nr);
+        std::printf("\n");
+        if (st <= 3) seg_r += get(cr, st) / nr, seg_a += get(ca, st) / nr;
+        tot_r += get(cr, st) / nr, tot_a += get(ca, st) / nr;
+      }
+      std::printf("    %-22s %10s %10.0f", "segmentation", "", seg_r);
+      if (all) std::printf(" %10.0f", seg_a);
+      std::printf("\n    %-22s %10s %10.0f", "total", "", tot_r);
+      if (all) std::printf(" %10.0f", tot_a);
+      std::printf("\n");
     }
   }
   std::printf("  against OpenCV (inRange + connectedComponentsWithStats + LSD per colour):\n");

@@ -218,3 +218,79 @@ TEST(Segment, NoHeapAllocationPerFrame) {
   EXPECT_EQ(vtest::allocationCount() - after, 1);
   delete p;
 }
+
+// The run encoder (stop byte after each row, word steps over long runs)
+// against a naive scan, for widths that are and are not multiples of four,
+// short and long runs, and the last pixel of the buffer in a run.
+TEST(Segment, RunsMatchNaiveScanForEveryWidth) {
+  auto b = std::make_unique<SegmentBuffers>();
+  std::uint32_t rng = 12345;
+  auto next = [&rng] { return rng = rng * 1664525u + 1013904223u; };
+  for (int w : {1, 2, 3, 4, 5, 7, 8, 13, 207, 208, 240}) {
+    for (int h : {1, 2, 5, 240}) {
+      b->width = w;
+      b->height = h;
+      b->run_classes = ~std::uint32_t{0};
+      // Runs of random class (0..5) and random length (1..40).
+      for (int i = 0; i < w * h;) {
+        const std::uint8_t c = static_cast<std::uint8_t>(next() >> 29) % 6;
+        for (int n = 1 + static_cast<int>(next() >> 27) % 40; n > 0 && i < w * h; --n) b->classes[i++] = c;
+      }
+      encodeRuns(*b);
+      std::uint32_t k = 0;
+      bool same = true;
+      for (int y = 0; y < h && same; ++y) {
+        same = b->row_first[y] == k;
+        for (int x = 0; x < w && same;) {
+          const std::uint8_t c = b->classes[y * w + x];
+          int e = x + 1;
+          while (e < w && b->classes[y * w + e] == c) ++e;
+          if (c != 0) {
+            const vision::Run& r = b->runs[k++];
+            same = r.x0 == x && r.x1 == e && r.y == y && r.color == c;
+          }
+          x = e;
+        }
+      }
+      EXPECT_TRUE(same) << w << "x" << h;
+      EXPECT_EQ(b->num_runs, k) << w << "x" << h;
+    }
+  }
+}
+
+// run_classes: runs and regions only of the chosen classes; those regions
+// are the same as with every class, and the class image is complete.
+TEST(Segment, RunClassesRestrictRunsAndRegionsOnly) {
+  auto f = makeFixture(vtest::boxScene(104, 80, 1.4, 0.3), 12, 7);
+  ASSERT_TRUE(segment(f->table, bandView(f->frame.data()), f->buf));
+  auto g = std::make_unique<SegmentBuffers>();
+  g->run_classes = vtest::kTapeMask;
+  ASSERT_TRUE(segment(f->table, bandView(f->frame.data()), *g));
+  const int n = f->buf.width * f->buf.height;
+  EXPECT_EQ(std::memcmp(f->buf.classes, g->classes, static_cast<std::size_t>(n)), 0);
+  for (std::uint32_t i = 0; i < g->num_runs; ++i) EXPECT_TRUE(vtest::kTapeMask >> g->runs[i].color & 1u);
+  EXPECT_LT(g->num_runs, f->buf.num_runs);
+  std::uint32_t tape_regions = 0;
+  for (int c = 1; c < ColorTable::kMaxClasses; ++c) {
+    std::uint16_t a = f->buf.first_of_color[c], b = g->first_of_color[c];
+    if (!(vtest::kTapeMask >> c & 1u)) {
+      EXPECT_EQ(b, vision::Run::kNone) << "class " << c;
+      continue;
+    }
+    for (; a != vision::Run::kNone && b != vision::Run::kNone;
+         a = f->buf.regions[a].next_of_color, b = g->regions[b].next_of_color, ++tape_regions) {
+      const Region &ra = f->buf.regions[a], &rb = g->regions[b];
+      EXPECT_EQ(ra.area, rb.area);
+      EXPECT_EQ(ra.sum_x, rb.sum_x);
+      EXPECT_EQ(ra.sum_yy, rb.sum_yy);
+      EXPECT_EQ(ra.sum_xy, rb.sum_xy);
+      EXPECT_EQ(ra.x_min, rb.x_min);
+      EXPECT_EQ(ra.y_max, rb.y_max);
+      EXPECT_EQ(ra.num_runs, rb.num_runs);
+    }
+    EXPECT_EQ(a, vision::Run::kNone) << "class " << c;
+    EXPECT_EQ(b, vision::Run::kNone) << "class " << c;
+  }
+  EXPECT_EQ(g->num_regions, tape_regions);
+  EXPECT_GE(tape_regions, 4u);
+}

@@ -34,9 +34,11 @@ else
 fi
 qemu-mipsel -L /usr/mipsel-linux-gnu -plugin "$plugin,out=$work/mips.txt" "$mips_insns" "${real[@]}" \
   > "$work/mips.out" || { echo "vision bench: qemu-mipsel run failed" >&2; exit 1; }
-if [ ${#real[@]} -gt 0 ]; then   # the real frames alone, for the table
+if [ ${#real[@]} -gt 0 ]; then   # the real frames alone, for the table; and with regions of every class
   qemu-mipsel -L /usr/mipsel-linux-gnu -plugin "$plugin,out=$work/mips_real.txt" "$mips_insns" --no-synthetic \
     "${real[@]}" > /dev/null || { echo "vision bench: qemu-mipsel run failed" >&2; exit 1; }
+  qemu-mipsel -L /usr/mipsel-linux-gnu -plugin "$plugin,out=$work/mips_real_all.txt" "$mips_insns" --no-synthetic \
+    --all-classes "${real[@]}" > /dev/null || { echo "vision bench: qemu-mipsel run failed" >&2; exit 1; }
 fi
 qemu-x86_64 -plugin "$plugin,out=$work/x86_hakobu.txt" "$host_insns" "${real[@]}" \
   > "$work/x86_hakobu.out" || { echo "vision bench: qemu-x86_64 hakobu run failed" >&2; exit 1; }
@@ -51,4 +53,5 @@ fi
 echo "MIPS and host results identical: $(cat "$work/mips.out")"
 "$opencv" report --mips "$work/mips.txt" --x86-hakobu "$work/x86_hakobu.txt" \
   --x86-opencv "$work/x86_opencv.txt" --json "$out/vision.json" \
-  $([ -f "$work/mips_real.txt" ] && echo --mips-real "$work/mips_real.txt") "${real[@]}"
+  $([ -f "$work/mips_real.txt" ] && echo --mips-real "$work/mips_real.txt") \
+  $([ -f "$work/mips_real_all.txt" ] && echo --mips-real-all "$work/mips_real_all.txt") "${real[@]}"
