@@ -125,8 +125,10 @@ TEST(PilotEval, JsonHasTheIssuesShape) {
   const std::string j = resultsJson(r);
   for (const char* key : {"{\"suite\":\"goto\"", "\"trials\":3", "\"success_rate\":", "\"error_mm\":{\"median\":",
                           "\"p95\":", "\"error_deg\":{\"median\":", "\"contacts_during_approach\":", "\"hung\":0",
-                          "\"failures\":{", "\"world\":\"plan-level\""})
+                          "\"failures\":{"})
     EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
+  // Exactly the issue's keys: the world is named in the table and report only.
+  EXPECT_EQ(j.find("world"), std::string::npos) << j;
   // Same seed, same numbers.
   EXPECT_EQ(resultsJson(runSuite(o, nullptr)), j);
 }

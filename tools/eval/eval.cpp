@@ -5,6 +5,16 @@
 #include <cstdio>
 #include <random>
 #include <sstream>
+#include <stdexcept>
+
+#include <cerrno>
+#include <chrono>
+#include <ctime>
+#include <cstdlib>
+#include <cstring>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "control/pilot_push_model.h"
 
@@ -31,12 +41,20 @@ struct Rng {
 };
 
 // Box, locomotion, observation and pushing parameters at realistic levels.
-void randomWorld(Rng& r, WorldConfig* w) {
-  // Length (left-right, the length-wise lines) along the box's y, depth along x.
-  w->box.size_y_mm = r.uni(200.0, 450.0);
-  w->box.size_x_mm = std::min(w->box.size_y_mm, r.uni(120.0, 260.0));
+// The MuJoCo world draws the box from the issue's ranges (length 150-350,
+// width 80-200 but not above the length, height 50-120) and its own camera,
+// odometry and lighting noise; the plan world keeps its own ranges.
+void randomWorld(Rng& r, WorldKind kind, WorldConfig* w, SimParams* sp) {
+  if (kind == WorldKind::kSim) {
+    w->box.size_y_mm = r.uni(150.0, 350.0);
+    w->box.size_x_mm = std::min(w->box.size_y_mm, r.uni(80.0, 200.0));
+  } else {
+    // Length (left-right, the length-wise lines) along the box's y, depth along x.
+    w->box.size_y_mm = r.uni(200.0, 450.0);
+    w->box.size_x_mm = std::min(w->box.size_y_mm, r.uni(120.0, 260.0));
+  }
   w->box.pose = Pose(r.uni(-200.0, 200.0), r.uni(-200.0, 200.0), r.uni(-kPi, kPi));
-  w->box_height_mm = 100.0;
+  w->box_height_mm = kind == WorldKind::kSim ? r.uni(50.0, 120.0) : 100.0;
   w->odo_scale_error = r.gauss(0.05);
   w->odo_turn_error = r.gauss(0.05);
   w->odo_drift_rad_per_mm = r.gauss(0.0001);
@@ -45,13 +63,28 @@ void randomWorld(Rng& r, WorldConfig* w) {
   w->push_rot_bias_rad_per_mm = r.gauss(0.00008);
   w->push_slip = r.uni(0.0, 0.1);
   w->seed = r.g();
+  sp->box_height_mm = w->box_height_mm;
+  if (kind == WorldKind::kSim) {
+    // Card boxes of 0.2-0.6 kg on carpet; the camera's noise around the
+    // levels measured on the real frames (scenario defaults 2.5 / 2.0 / 0.35);
+    // the walk's error around the walkcal residuals (noise scale 1).
+    sp->box_mass_kg = r.uni(0.2, 0.6);
+    sp->box_friction = r.uni(0.35, 0.65);
+    sp->camera_noise_y = r.uni(1.5, 3.5);
+    sp->camera_noise_c = r.uni(1.0, 3.0);
+    sp->vignetting = r.uni(0.2, 0.45);
+    sp->odometry_noise_scale = r.uni(0.7, 1.3);
+    sp->sun = r.uni(0.5, 0.8);
+    sp->ambient = r.uni(0.28, 0.42);
+    sp->seed = r.g() >> 1;
+  }
 }
 
-// A robot pose around the box: random bearing, 350..1000 mm from the outline,
+// A robot pose around the box: random bearing, lo..hi mm from the outline,
 // roughly facing the box.
-Pose randomStart(Rng& r, const Box& box) {
+Pose randomStart(Rng& r, const Box& box, double lo, double hi) {
   const double b = r.uni(-kPi, kPi);
-  const Vec2 p = control::pilot::safeCirclePoint(box, b, r.uni(350.0, 1000.0));
+  const Vec2 p = control::pilot::safeCirclePoint(box, b, r.uni(lo, hi));
   const double face = std::atan2(box.pose.y - p.y(), box.pose.x - p.x());
   return Pose(p.x(), p.y(), face + r.gauss(0.4));
 }
@@ -78,12 +111,14 @@ const char* suiteName(Suite s) {
   }
 }
 
-TrialSpec makeTrial(Suite suite, int index, std::uint64_t seed) {
+TrialSpec makeTrial(Suite suite, int index, std::uint64_t seed, WorldKind kind) {
   Rng r(seed * 1000003ull + static_cast<std::uint64_t>(index) * 7919ull + static_cast<std::uint64_t>(suite) * 104729ull);
   TrialSpec t;
   t.suite = suite;
   t.index = index;
-  randomWorld(r, &t.world);
+  t.suite_seed = seed;
+  t.kind = kind;
+  randomWorld(r, kind, &t.world, &t.sim);
   const Footprint fp = control::pilot::defaultFootprint();
   const Box& box = t.world.box;
   Suite base = suite;
@@ -105,7 +140,8 @@ TrialSpec makeTrial(Suite suite, int index, std::uint64_t seed) {
       t.world.box_removed_at_s = r.uni(1.0, 4.0);
     }
   }
-  t.world.robot = randomStart(r, box);
+  // The simulator's camera sees the box's tape reliably out to about 1.2 m.
+  t.world.robot = kind == WorldKind::kSim ? randomStart(r, box, 300.0, 900.0) : randomStart(r, box, 350.0, 1000.0);
   if (base == Suite::kGoto) {
     t.request = control::makePilotRequest(msg::PilotRequest::kGotoTarget, static_cast<std::uint32_t>(index + 1));
     const double phi = r.uni(-kPi, kPi);
@@ -151,7 +187,8 @@ TrialSpec makeTrial(Suite suite, int index, std::uint64_t seed) {
     t.request.world_y_mm = static_cast<float>(box.pose.y + d * std::sin(dir));
     t.request.world_theta_rad = static_cast<float>(control::normalizeAngle(box.pose.theta + r.uni(-0.6, 0.6)));
   }
-  t.request.time_limit_s = 600.0f;
+  // The simulator costs real time per simulated second: a tighter limit.
+  t.request.time_limit_s = kind == WorldKind::kSim ? 180.0f : 600.0f;
   return t;
 }
 
@@ -201,15 +238,36 @@ TrialResult runTrial(const TrialSpec& spec, bool record_path) {
     if (pilot.popEvent(&ev)) ended = true;
   }
   res.time_s = w.time_s();
-  res.box_end = w.trueBox();
   if (record_path) res.path.push_back({w.time_s(), w.trueRobot(), w.trueBox().pose, 0});
-  if (!ended) {
+  TrialOutcome out;
+  out.ended = ended;
+  out.event = ev;
+  out.box_start = res.box_start;
+  out.box_end = w.trueBox();
+  out.robot_end = w.trueRobot();
+  out.approach_contacts = res.approach_contacts;
+  judge(spec, out, &res);
+  return res;
+}
+
+void judge(const TrialSpec& spec, const TrialOutcome& out, TrialResult* rp) {
+  TrialResult& res = *rp;
+  res.index = spec.index;
+  res.fault = spec.fault;
+  res.box_start = out.box_start;
+  res.box_end = out.box_end;
+  res.approach_contacts = out.approach_contacts;
+  const msg::PilotRequest& req = spec.request;
+  const bool is_goto = req.kind == msg::PilotRequest::kGotoTarget;
+  if (!out.ended) {
     res.hung = true;
+    res.success = false;
     res.failure = "HUNG";
-    return res;
+    return;
   }
-  res.cycles = ev.cycles;
-  res.text = ev.text;
+  const msg::PilotEvent& ev = out.event;
+  res.cycles = static_cast<int>(ev.cycles);
+  res.text = std::string(ev.text, strnlen(ev.text, sizeof ev.text));
   res.pilot_success = ev.result == msg::PilotEvent::kSuccess;
   const Box& b0 = res.box_start;
   const Box& b1 = res.box_end;
@@ -218,7 +276,7 @@ TrialResult runTrial(const TrialSpec& spec, bool record_path) {
     const Vec2 g(spec.request.goal_x_mm, spec.request.goal_y_mm);
     const Vec2 gw = b1.pose.transform(g);
     res.goal = Pose(gw.x(), gw.y(), std::atan2(b1.pose.y - gw.y(), b1.pose.x - gw.x()));
-    const Pose& r = w.trueRobot();
+    const Pose& r = out.robot_end;
     res.error_mm = std::hypot(r.x - res.goal.x, r.y - res.goal.y);
     res.error_deg = wrapDeg(angleDiff(res.goal.theta, r.theta));
     within = res.error_mm <= 40.0 && res.error_deg <= 10.0 && res.approach_contacts == 0;
@@ -241,20 +299,26 @@ TrialResult runTrial(const TrialSpec& spec, bool record_path) {
     res.error_deg = wrapDeg(angleDiff(res.goal.theta, b1.pose.theta));
     within = res.error_mm <= 50.0 && res.error_deg <= 10.0;
   }
+  res.within = within;
+  res.claim_wrong = res.pilot_success != within;
   if (spec.suite == Suite::kFaults) {
     // Recovered (met the base criterion) or failed cleanly with a reason.
     res.success = (res.pilot_success && within) || (!res.pilot_success && ev.reason != msg::PilotEvent::kNone);
     // The box taken away: the only clean failure is "target lost".
     if (spec.fault == "removed" && !res.pilot_success) res.success = ev.reason == msg::PilotEvent::kTargetLost;
+    if (spec.fault == "removed") res.claim_wrong = res.pilot_success;
+    else if (!res.pilot_success) res.claim_wrong = false;   // a clean failure under a fault is not a wrong claim
     res.clean = res.success;
-    if (!res.success) res.failure = res.pilot_success ? "SUCCESS_CLAIMED_WRONGLY" : "NO_REASON";
+    if (!res.success) {
+      if (!res.pilot_success && ev.reason != msg::PilotEvent::kNone) res.failure = std::string("WRONG_REASON_") + control::pilotReasonName(ev.reason);
+      else res.failure = res.pilot_success ? "SUCCESS_CLAIMED_WRONGLY" : "NO_REASON";
+    }
     if (!res.pilot_success) res.text = std::string(control::pilotReasonName(ev.reason)) + ": " + res.text;
-    return res;
+    return;
   }
   res.success = res.pilot_success && within;
   if (!res.pilot_success) res.failure = control::pilotReasonName(ev.reason);
   else if (!within) res.failure = (is_goto && res.approach_contacts > 0) ? "CONTACT" : "OUT_OF_TOLERANCE";
-  return res;
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -267,15 +331,244 @@ double percentile(std::vector<double> v, double p) {
   return v[i] * (1.0 - f) + v[i + 1] * f;
 }
 
+namespace {
+
+// Text fields: '%' escapes of whitespace and '%'.
+void putText(std::ostringstream& o, const std::string& t) {
+  o << ' ';
+  if (t.empty()) o << "%-";
+  for (char c : t) {
+    if (c == '%' || c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\0') {
+      char b[4];
+      std::snprintf(b, sizeof b, "%%%02X", static_cast<unsigned char>(c));
+      o << b;
+    } else {
+      o << c;
+    }
+  }
+}
+
+bool getText(std::istringstream& in, std::string* t) {
+  std::string w;
+  if (!(in >> w)) return false;
+  t->clear();
+  if (w == "%-") return true;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w[i] == '%' && i + 2 < w.size()) {
+      *t += static_cast<char>(std::strtol(w.substr(i + 1, 2).c_str(), nullptr, 16));
+      i += 2;
+    } else {
+      *t += w[i];
+    }
+  }
+  return true;
+}
+
+void putPose(std::ostringstream& o, const Pose& p) { o << ' ' << p.x << ' ' << p.y << ' ' << p.theta; }
+bool getPose(std::istringstream& in, Pose* p) { return static_cast<bool>(in >> p->x >> p->y >> p->theta); }
+void putBox(std::ostringstream& o, const Box& b) {
+  putPose(o, b.pose);
+  o << ' ' << b.size_x_mm << ' ' << b.size_y_mm;
+}
+bool getBox(std::istringstream& in, Box* b) { return getPose(in, &b->pose) && (in >> b->size_x_mm >> b->size_y_mm); }
+
+}  // namespace
+
+std::string serializeResult(const TrialResult& r) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "R " << r.index << ' ' << r.success << ' ' << r.clean << ' ' << r.hung << ' ' << r.pilot_success << ' '
+    << r.within << ' ' << r.claim_wrong;
+  putText(o, r.failure);
+  putText(o, r.text);
+  putText(o, r.fault);
+  o << ' ' << (std::isnan(r.error_mm) ? -1.0 : r.error_mm) << ' ' << r.error_deg << ' ' << r.time_s << ' '
+    << r.wall_s << ' ' << r.cpu_s << ' ' << r.cycles << ' ' << r.approach_contacts;
+  putPose(o, r.goal);
+  putBox(o, r.box_start);
+  putBox(o, r.box_end);
+  o << ' ' << r.path.size();
+  for (const Sample& s : r.path) {
+    o << ' ' << s.t_s;
+    putPose(o, s.robot);
+    putPose(o, s.box);
+    o << ' ' << static_cast<int>(s.phase);
+  }
+  o << ' ' << r.believed_path.size();
+  for (const Pose& p : r.believed_path) putPose(o, p);
+  return o.str();
+}
+
+bool parseResult(const std::string& line, TrialResult* r) {
+  std::istringstream in(line);
+  std::string tag;
+  *r = TrialResult();
+  if (!(in >> tag) || tag != "R") return false;
+  if (!(in >> r->index >> r->success >> r->clean >> r->hung >> r->pilot_success >> r->within >> r->claim_wrong))
+    return false;
+  if (!getText(in, &r->failure) || !getText(in, &r->text) || !getText(in, &r->fault)) return false;
+  if (!(in >> r->error_mm >> r->error_deg >> r->time_s >> r->wall_s >> r->cpu_s >> r->cycles >> r->approach_contacts)) return false;
+  if (r->error_mm < 0) r->error_mm = std::nan("");
+  if (!getPose(in, &r->goal) || !getBox(in, &r->box_start) || !getBox(in, &r->box_end)) return false;
+  std::size_t n = 0;
+  if (!(in >> n) || n > 100000) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    Sample s{};
+    int ph = 0;
+    if (!(in >> s.t_s) || !getPose(in, &s.robot) || !getPose(in, &s.box) || !(in >> ph)) return false;
+    s.phase = static_cast<std::uint8_t>(ph);
+    r->path.push_back(s);
+  }
+  if (!(in >> n) || n > 1000000) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    Pose p;
+    if (!getPose(in, &p)) return false;
+    r->believed_path.push_back(p);
+  }
+  return true;
+}
+
+namespace {
+
+double processCpuS() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+TrialResult runOne(const SuiteOptions& o, int i) {
+  const TrialSpec spec = makeTrial(o.suite, i, o.seed, o.kind);
+  const bool rec = o.record_paths || i - o.first < 12;
+  const auto w0 = std::chrono::steady_clock::now();
+  const double c0 = processCpuS();
+  TrialResult r = o.runner ? o.runner(spec, rec) : runTrial(spec, rec);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  r.cpu_s = processCpuS() - c0;
+  if (!rec) r.path.clear();
+  return r;
+}
+
+// Worker processes: worker k runs trials first+k, first+k+jobs, ... and
+// writes one line per result to its pipe.  Each trial's world lives and
+// dies in its worker (no shared simulator or GL state between trials that
+// run at once).  Returns false when a worker died without its results.
+bool runParallel(const SuiteOptions& o, std::vector<TrialResult>* out, const std::function<void(int, int)>& progress,
+                 std::string* error) {
+  const int jobs = std::max(1, std::min(o.jobs, o.trials));
+  std::vector<int> fds(static_cast<std::size_t>(jobs), -1);
+  std::vector<pid_t> pids(static_cast<std::size_t>(jobs), -1);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  for (int k = 0; k < jobs; ++k) {
+    int p[2];
+    if (::pipe(p) != 0) {
+      *error = std::string("pipe: ") + std::strerror(errno);
+      return false;
+    }
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      *error = std::string("fork: ") + std::strerror(errno);
+      return false;
+    }
+    if (pid == 0) {
+      ::close(p[0]);
+      for (int j = 0; j < k; ++j) ::close(fds[static_cast<std::size_t>(j)]);
+      for (int i = o.first + k; i < o.first + o.trials; i += jobs) {
+        const std::string line = serializeResult(runOne(o, i)) + "\n";
+        std::size_t done = 0;
+        while (done < line.size()) {
+          const ssize_t w = ::write(p[1], line.data() + done, line.size() - done);
+          if (w < 0 && errno == EINTR) continue;
+          if (w <= 0) ::_exit(3);
+          done += static_cast<std::size_t>(w);
+        }
+      }
+      ::close(p[1]);
+      ::_exit(0);
+    }
+    ::close(p[1]);
+    fds[static_cast<std::size_t>(k)] = p[0];
+    pids[static_cast<std::size_t>(k)] = pid;
+  }
+  std::vector<std::string> partial(static_cast<std::size_t>(jobs));
+  int open = jobs, got = 0;
+  bool ok = true;
+  while (open > 0) {
+    std::vector<pollfd> pf;
+    for (int k = 0; k < jobs; ++k)
+      if (fds[static_cast<std::size_t>(k)] >= 0) pf.push_back({fds[static_cast<std::size_t>(k)], POLLIN, 0});
+    if (::poll(pf.data(), pf.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      *error = std::string("poll: ") + std::strerror(errno);
+      return false;
+    }
+    for (const pollfd& q : pf) {
+      if (!(q.revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      const int k = static_cast<int>(std::find(fds.begin(), fds.end(), q.fd) - fds.begin());
+      char buf[65536];
+      const ssize_t n = ::read(q.fd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        ::close(q.fd);
+        fds[static_cast<std::size_t>(k)] = -1;
+        --open;
+        continue;
+      }
+      std::string& acc = partial[static_cast<std::size_t>(k)];
+      acc.append(buf, static_cast<std::size_t>(n));
+      std::size_t nl;
+      while ((nl = acc.find('\n')) != std::string::npos) {
+        TrialResult r;
+        if (!parseResult(acc.substr(0, nl), &r)) {
+          *error = "a worker sent a result that does not parse";
+          ok = false;
+        } else {
+          out->push_back(std::move(r));
+          ++got;
+          if (progress) progress(got, o.trials);
+        }
+        acc.erase(0, nl + 1);
+      }
+    }
+  }
+  for (pid_t pid : pids) {
+    int st = 0;
+    ::waitpid(pid, &st, 0);
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+      ok = false;
+      *error = "a worker process failed (status " + std::to_string(st) + ")";
+    }
+  }
+  if (got != o.trials) {
+    ok = false;
+    if (error->empty()) *error = "workers returned " + std::to_string(got) + " of " + std::to_string(o.trials) + " results";
+  }
+  std::sort(out->begin(), out->end(), [](const TrialResult& a, const TrialResult& b) { return a.index < b.index; });
+  return ok;
+}
+
+}  // namespace
+
 SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>& progress) {
   SuiteResult s;
   s.suite = o.suite;
-  s.world = kPlanWorldName;
+  s.world = o.world_name.empty() ? kPlanWorldName : o.world_name;
   s.trials = o.trials;
-  std::vector<double> em, ed, ts, cy;
-  for (int i = 0; i < o.trials; ++i) {
-    const TrialSpec spec = makeTrial(o.suite, i, o.seed);
-    TrialResult r = runTrial(spec, o.record_paths || i < 12);
+  s.jobs = std::max(1, o.jobs);
+  const auto w0 = std::chrono::steady_clock::now();
+  std::vector<TrialResult> all;
+  if (o.jobs > 1 && o.trials > 1) {
+    std::string error;
+    if (!runParallel(o, &all, progress, &error)) throw std::runtime_error("hakobu eval: " + error);
+  } else {
+    for (int i = o.first; i < o.first + o.trials; ++i) {
+      all.push_back(runOne(o, i));
+      if (progress) progress(i - o.first + 1, o.trials);
+    }
+  }
+  s.wall_total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  std::vector<double> em, ed, ts, cy, ws, cs;
+  for (TrialResult& r : all) {
     if (r.success) ++s.successes;
     if (r.hung) ++s.hung;
     // Faults: errors of the trials that ended in success (a clean failure
@@ -286,11 +579,16 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
       ts.push_back(r.time_s);
       cy.push_back(r.cycles);
     }
+    ws.push_back(r.wall_s);
+    cs.push_back(r.cpu_s);
+    s.cpu_total_s += r.cpu_s;
+    if (!r.hung && r.claim_wrong) {
+      ++s.claims_wrong;
+      if (r.pilot_success) ++s.claimed_success_wrongly;
+    }
     s.contacts_during_approach += r.approach_contacts;
     if (!r.success) ++s.failures[r.failure.empty() ? "UNKNOWN" : r.failure];
-    if (!o.record_paths && i >= 12) r.path.clear();
     s.results.push_back(std::move(r));
-    if (progress) progress(i + 1, o.trials);
   }
   s.success_rate = o.trials > 0 ? static_cast<double>(s.successes) / o.trials : 0.0;
   s.err_mm_median = percentile(em, 0.5);
@@ -300,6 +598,8 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
   s.time_median_s = percentile(ts, 0.5);
   s.time_p95_s = percentile(ts, 0.95);
   s.cycles_median = percentile(cy, 0.5);
+  s.wall_median_s = percentile(ws, 0.5);
+  s.cpu_median_s = percentile(cs, 0.5);
   return s;
 }
 
@@ -321,6 +621,16 @@ std::string resultsTable(const SuiteResult& r) {
     for (const auto& f : r.failures) o << " " << f.first << "=" << f.second;
     o << "\n";
   }
+  std::snprintf(line, sizeof line,
+                "Pilot's claim vs truth: %d of %d ended trials disagree (%d claimed success the truth does not"
+                " show)\n",
+                r.claims_wrong, r.trials - r.hung, r.claimed_success_wrongly);
+  o << line;
+  std::snprintf(line, sizeof line,
+                "time per trial: %.2f s CPU, %.2f s wall (medians); %.1f s CPU in all trials, %.1f s wall for the"
+                " suite with %d job%s\n",
+                r.cpu_median_s, r.wall_median_s, r.cpu_total_s, r.wall_total_s, r.jobs, r.jobs == 1 ? "" : "s");
+  o << line;
   return o.str();
 }
 
@@ -339,7 +649,7 @@ std::string resultsJson(const SuiteResult& r) {
     o << (first ? "" : ",") << "\"" << f.first << "\":" << f.second;
     first = false;
   }
-  o << "},\"world\":\"" << (r.world.find("plan-level") == 0 ? "plan-level" : "mujoco") << "\"}";
+  o << "}}";
   return o.str();
 }
 

@@ -1,8 +1,10 @@
 // The Pilot's evaluation suite (`hakobu eval`): randomised closed-loop
 // trials of GotoTarget, PushTarget, PushToPose and fault recovery, their
 // statistics, the results table, JSON and the Markdown/PNG report.
-// Host only.  Trials run in the plan-level world (tools/eval/plan_world.h)
-// unless a simulator backend is given; every output names its world.
+// Host only.  Trials run in the MuJoCo simulator when a trial runner for it
+// is given (tools/simdemo/sim_eval.h; `hakobu eval` does by default), else
+// in the plan-level world (tools/eval/plan_world.h); every table and report
+// names its world.
 #pragma once
 
 #include <cstdint>
@@ -23,10 +25,27 @@ const char* suiteName(Suite s);
 // Plan-level world label, printed with every result.
 constexpr const char* kPlanWorldName = "plan-level 2-D world (tools/eval/plan_world), not the MuJoCo simulator";
 
+// Where the trials run: the randomisation differs (the simulator's box sizes
+// and noise levels, the plan world's own ranges).
+enum class WorldKind { kPlan, kSim };
+
+// What only the MuJoCo world uses (drawn for every trial, ignored by the plan world).
+struct SimParams {
+  double box_height_mm = 90.0;
+  double box_mass_kg = 0.4, box_friction = 0.5;
+  double camera_noise_y = 2.5, camera_noise_c = 2.0, vignetting = 0.35;
+  double odometry_noise_scale = 1.0;
+  double sun = 0.65, ambient = 0.35;
+  std::uint64_t seed = 1;   // the simulator's own noise
+};
+
 struct TrialSpec {
   Suite suite = Suite::kGoto;
   int index = 0;
+  std::uint64_t suite_seed = 1;   // makeTrial(suite, index, suite_seed) made it
+  WorldKind kind = WorldKind::kPlan;
   WorldConfig world;
+  SimParams sim;
   msg::PilotRequest request{};
   // PushTarget runs after an approach? (always: PushTarget approaches itself)
   std::string fault;          // faults suite: which fault was injected
@@ -45,11 +64,15 @@ struct TrialResult {
   bool clean = false;         // faults: recovered, or failed cleanly with a reason
   bool hung = false;          // no event within the time budget
   bool pilot_success = false;
+  bool within = false;        // the truth met the suite's base criterion (whatever the Pilot said)
+  bool claim_wrong = false;   // the Pilot's success/failure disagrees with the truth
   std::string failure;        // reason when !success ("TARGET_LOST", "OUT_OF_TOLERANCE", ...)
   std::string text;           // the PilotEvent text
   std::string fault;
   double error_mm = 0.0, error_deg = 0.0;
-  double time_s = 0.0;
+  double time_s = 0.0;         // simulated time from the request to its event
+  double wall_s = 0.0;         // wall time the trial took
+  double cpu_s = 0.0;          // CPU time of the process running it (renderer threads included)
   int cycles = 0;
   int approach_contacts = 0;  // separate contacts while approaching
   Pose goal;                  // goto: robot goal; push/pushto: box goal (true world)
@@ -58,12 +81,21 @@ struct TrialResult {
   std::vector<Pose> believed_path;   // the robot's own (odometry) path in the world, drawn purple when given
 };
 
+// Runs one trial in some world; judge() scores it.
+using TrialRunner = std::function<TrialResult(const TrialSpec&, bool record_path)>;
+
 struct SuiteOptions {
   Suite suite = Suite::kGoto;
   int trials = 200;
   std::uint64_t seed = 1;
   bool legged = false;
   bool record_paths = false;
+  int first = 0;              // trial indices first .. first+trials-1
+  int jobs = 1;               // worker processes (each runs whole trials)
+  WorldKind kind = WorldKind::kPlan;
+  TrialRunner runner;         // empty: the plan-level world (runTrial)
+  std::string world_name;     // empty: kPlanWorldName
+  std::string command;        // the command line, for the report
 };
 
 struct SuiteResult {
@@ -77,18 +109,40 @@ struct SuiteResult {
   double cycles_median = 0.0;
   int contacts_during_approach = 0;
   int hung = 0;
+  int claims_wrong = 0;          // Pilot said success, truth says not (or the reverse)
+  int claimed_success_wrongly = 0;
+  double wall_median_s = 0.0, wall_total_s = 0.0;   // per trial; the whole suite
+  double cpu_median_s = 0.0, cpu_total_s = 0.0;     // per trial; all trials
+  int jobs = 1;
   std::map<std::string, int> failures;
   std::vector<TrialResult> results;
 };
 
-TrialSpec makeTrial(Suite suite, int index, std::uint64_t seed);
+TrialSpec makeTrial(Suite suite, int index, std::uint64_t seed, WorldKind kind = WorldKind::kPlan);
+// The plan-level world's runner.
 TrialResult runTrial(const TrialSpec& spec, bool record_path);
+
+// The truth at the end of a trial, in the world frame, as any runner sees it.
+struct TrialOutcome {
+  bool ended = false;            // a PilotEvent arrived (else: hung)
+  msg::PilotEvent event{};
+  Box box_start, box_end;        // push: box_start is where the box stood when pushing began
+  Pose robot_end;
+  int approach_contacts = 0;
+};
+// Scores a trial against its spec from the truth: success, within,
+// claim_wrong, failure, error_mm/deg, goal.  Fills res (keeps index, path, times).
+void judge(const TrialSpec& spec, const TrialOutcome& out, TrialResult* res);
+// One line of text per result (worker processes hand results back this way).
+std::string serializeResult(const TrialResult& r);
+bool parseResult(const std::string& line, TrialResult* r);
 // progress(i, n) after each trial.
 SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>& progress);
 
 std::string resultsTable(const SuiteResult& r);
 std::string resultsJson(const SuiteResult& r);
-// Writes report.md, trajectories.png, errors.png into dir; false + message on error.
+// Writes report.md, trajectories.png, errors.png, result.json (the --json object) into dir;
+// false + message on error.
 bool writeReport(const SuiteResult& r, const SuiteOptions& o, const std::string& dir, std::string* error);
 
 // Draws a top-down picture of one trial (box outlines, goal, robot path).

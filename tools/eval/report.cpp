@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <vector>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -235,6 +237,14 @@ bool writeReport(const SuiteResult& r, const SuiteOptions& o, const std::string&
     *error = dir + "/errors.png: cannot write";
     return false;
   }
+  {
+    std::ofstream js(dir + "/result.json");
+    js << resultsJson(r) << "\n";
+    if (!js) {
+      *error = dir + "/result.json: cannot write";
+      return false;
+    }
+  }
   std::ofstream md(dir + "/report.md");
   if (!md) {
     *error = dir + "/report.md: cannot write";
@@ -242,9 +252,40 @@ bool writeReport(const SuiteResult& r, const SuiteOptions& o, const std::string&
   }
   md << "# hakobu eval: " << suiteName(r.suite) << "\n\n";
   md << "World: **" << r.world << "**.\n\n";
-  md << "Command: `hakobu eval --suite " << suiteName(r.suite) << " --trials " << o.trials << " --seed " << o.seed
-     << (o.legged ? " --legged" : "") << " --report " << dir << "`\n\n";
+  if (!o.command.empty()) md << "Command: `" << o.command << "`\n\n";
+  else
+    md << "Command: `hakobu eval --suite " << suiteName(r.suite) << " --trials " << o.trials << " --seed " << o.seed
+       << (o.kind == WorldKind::kPlan ? " --world plan" : "") << (o.legged ? " --legged" : "") << " --report " << dir
+       << "`\n\n";
   md << "```\n" << resultsTable(r) << "```\n\n";
+  md << "JSON (`--json`): `" << resultsJson(r) << "`\n\n";
+  // Failures by reason, with trials to rerun one at a time.
+  std::map<std::string, std::vector<int>> by_reason;
+  for (const TrialResult& t : r.results)
+    if (!t.success) by_reason[t.failure.empty() ? "UNKNOWN" : t.failure].push_back(t.index);
+  if (!by_reason.empty()) {
+    md << "## Failures by reason\n\nRerun one: `hakobu eval --suite " << suiteName(r.suite) << " --seed " << o.seed
+       << (o.kind == WorldKind::kPlan ? " --world plan" : "") << " --trial I"
+       << (o.kind == WorldKind::kSim ? " [--log trial.hlog]" : "") << "`.\n\n";
+    for (const auto& f : by_reason) {
+      md << "- **" << f.first << "** (" << f.second.size() << "): trials";
+      for (std::size_t i = 0; i < f.second.size() && i < 12; ++i) md << " " << f.second[i];
+      if (f.second.size() > 12) md << " ...";
+      md << "\n";
+    }
+    md << "\n";
+  }
+  int wrong = 0;
+  for (const TrialResult& t : r.results)
+    if (!t.hung && t.claim_wrong) ++wrong;
+  if (wrong > 0) {
+    md << "## The Pilot's claim against the truth\n\n" << wrong
+       << " ended trials where the Pilot's event (success or failure) disagrees with the ground truth:";
+    int n = 0;
+    for (const TrialResult& t : r.results)
+      if (!t.hung && t.claim_wrong && n++ < 20) md << " " << t.index << (t.pilot_success ? " (claimed success)" : " (claimed failure)");
+    md << "\n\n";
+  }
   md << "Criteria: ";
   switch (r.suite) {
     case Suite::kGoto: md << "within 40 mm and 10 deg of the goal, no contact during the approach."; break;
@@ -254,13 +295,14 @@ bool writeReport(const SuiteResult& r, const SuiteOptions& o, const std::string&
   }
   md << "\n\n![trajectories](trajectories.png)\n\nRed: robot (orange while pushing), blue: box (grey: at the start), "
         "green: goal.\n\n![errors](errors.png)\n\n";
-  md << "| trial | fault | success | error mm | error deg | time s | cycles | contacts | outcome |\n";
-  md << "|---|---|---|---|---|---|---|---|---|\n";
+  md << "| trial | fault | success | Pilot said | error mm | error deg | time s | CPU s | cycles | contacts | outcome |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const TrialResult& t : r.results) {
     char row[400];
-    std::snprintf(row, sizeof row, "| %d | %s | %s | %.1f | %.2f | %.1f | %d | %d | %s |\n", t.index,
-                  t.fault.empty() ? "-" : t.fault.c_str(), t.success ? "yes" : "no", t.error_mm, t.error_deg,
-                  t.time_s, t.cycles, t.approach_contacts, t.success ? t.text.c_str() : (t.failure + " " + t.text).c_str());
+    std::snprintf(row, sizeof row, "| %d | %s | %s | %s | %.1f | %.2f | %.1f | %.1f | %d | %d | %s |\n", t.index,
+                  t.fault.empty() ? "-" : t.fault.c_str(), t.success ? "yes" : "no",
+                  t.hung ? "-" : t.pilot_success ? "success" : "failure", t.error_mm, t.error_deg, t.time_s, t.cpu_s,
+                  t.cycles, t.approach_contacts, t.success ? t.text.c_str() : (t.failure + " " + t.text).c_str());
     md << row;
   }
   return static_cast<bool>(md);

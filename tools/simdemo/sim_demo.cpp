@@ -287,6 +287,32 @@ std::string demoSummary(const DemoLog& log, const RunFacts& facts, const DemoSco
   } else {
     o += "Pilot event: none (the request did not end in the run)\n";
   }
+  // The verdict in one place: the truth against the goal, and the Pilot's claim against the truth.
+  {
+    const double want_rot = log.has_request ? log.request.push_rotation_rad * kDeg : 0.0;
+    const bool approach_met = s.approach_done && s.approach_err_mm <= 40.0 && s.approach_err_deg <= 10.0 &&
+                              s.approach_contacts == 0;
+    if (s.approach_done) {
+      std::snprintf(b, sizeof b,
+                    "truth vs goal: approach %.0f mm / %.1f deg from its goal with %d contact%s (40 mm, 10 deg, none:"
+                    " %s); push %.0f mm for %.0f requested (%+.0f mm, %+.0f %%) and %+.1f deg for %+.1f (15 %%, 10"
+                    " deg: %s)\n",
+                    s.approach_err_mm, s.approach_err_deg, s.approach_contacts, s.approach_contacts == 1 ? "" : "s",
+                    approach_met ? "met" : "NOT MET", s.pushed_mm, want, s.pushed_mm - want,
+                    100.0 * (s.pushed_mm - want) / want, s.push_rot_deg, want_rot, s.push_met ? "met" : "NOT MET");
+    } else {
+      std::snprintf(b, sizeof b, "truth vs goal: no push stroke began; %d contact%s with the box: NOT MET\n",
+                    s.approach_contacts, s.approach_contacts == 1 ? "" : "s");
+    }
+    o += b;
+    if (s.has_event) {
+      const bool claimed = s.event.result == msg::PilotEvent::kSuccess;
+      const bool met = s.approach_done && s.push_met;
+      std::snprintf(b, sizeof b, "the Pilot claimed %s; the truth says %s: %s\n", claimed ? "success" : "failure",
+                    met ? "success" : "failure", claimed == met ? "the claim agrees" : "the claim is WRONG");
+      o += b;
+    }
+  }
   std::snprintf(b, sizeof b, "robot at the end (truth): (%.0f, %.0f) mm, heading %.1f deg; box at (%.0f, %.0f) mm, heading %.1f deg\n",
                 g1.robot_x_mm, g1.robot_y_mm, g1.robot_theta_rad * kDeg, g1.box_x_mm, g1.box_y_mm,
                 g1.box_theta_rad * kDeg);

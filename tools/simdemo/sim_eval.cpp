@@ -1,0 +1,233 @@
+#include "tools/simdemo/sim_eval.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "control/pilot.h"
+#include "tools/sim/simulation.h"
+#include "tools/sim/stack.h"
+
+namespace hakobu::simdemo {
+
+namespace {
+
+using control::pilot::Box;
+using control::pilot::Pose;
+using Phase = control::Pilot::Phase;
+
+constexpr double kStepS = 0.032;      // the loop's step (one sensor frame)
+constexpr double kRequestAtS = 0.5;   // the request goes out after the first frames
+constexpr double kHungMarginS = 20;   // no event this long after the request's own limit: hung
+
+Box trueBox(sim::Simulation& s, const eval::TrialSpec& spec) {
+  Box b = spec.world.box;   // sizes
+  const sim::PlanePose p = s.world().boxPose();
+  b.pose = Pose(p.x_mm, p.y_mm, p.theta_rad);
+  return b;
+}
+
+Pose trueRobot(const sim::Simulation& s) {
+  const sim::PlanePose p = s.trueRobotPose();
+  return Pose(p.x_mm, p.y_mm, std::remainder(p.theta_rad, 2 * 3.14159265358979323846));
+}
+
+}  // namespace
+
+bool simHasLeggedMode(std::string* why) {
+  *why = "the simulator's legged mode (tools/sim, helper \"legged\") has not landed in this build; "
+         "the MuJoCo trials run in kinematic mode";
+  return false;
+}
+
+std::string simWorldName(const SimEvalOptions& o) {
+  char b[200];
+  std::snprintf(b, sizeof b, "MuJoCo simulator, %s mode, closed loop Vision -> Cognition (Pilot) -> Locomotion%s",
+                o.legged ? "legged" : "kinematic", o.shadows ? ", shadows" : ", no shadows");
+  return b;
+}
+
+std::string trialScenarioJson(const eval::TrialSpec& spec, const SimEvalOptions& o) {
+  const eval::WorldConfig& w = spec.world;
+  const eval::SimParams& p = spec.sim;
+  std::ostringstream j;
+  j.precision(17);
+  char name[64];
+  std::snprintf(name, sizeof name, "eval-%s-%llu-%d", eval::suiteName(spec.suite),
+                static_cast<unsigned long long>(spec.suite_seed), spec.index);
+  const double limit = spec.request.time_limit_s > 0 ? spec.request.time_limit_s : 180.0;
+  j << "{\"name\":\"" << name << "\",\"description\":\"hakobu eval trial\",\"duration_s\":"
+    << kRequestAtS + limit + kHungMarginS << ",";
+  // BoxSpec: length along the object's y (eval's size_y), width along x.
+  j << "\"box\":{\"length_mm\":" << w.box.size_y_mm << ",\"width_mm\":" << w.box.size_x_mm
+    << ",\"height_mm\":" << p.box_height_mm << ",\"mass_kg\":" << p.box_mass_kg << ",\"friction\":" << p.box_friction
+    << ",\"x_mm\":" << w.box.pose.x << ",\"y_mm\":" << w.box.pose.y << ",\"theta_rad\":" << w.box.pose.theta << "},";
+  j << "\"robot\":{\"x_mm\":" << w.robot.x << ",\"y_mm\":" << w.robot.y << ",\"theta_rad\":" << w.robot.theta
+    << ",\"head_deg\":[-20,0,0]},";
+  j << "\"camera\":{\"noise_y\":" << p.camera_noise_y << ",\"noise_c\":" << p.camera_noise_c
+    << ",\"vignetting\":" << p.vignetting << "},";
+  j << "\"odometry\":{\"noise_scale\":" << p.odometry_noise_scale << "},";
+  j << "\"lighting\":{\"sun_azimuth_deg\":35,\"sun_elevation_deg\":63,\"sun\":" << p.sun << ",\"ambient\":" << p.ambient
+    << ",\"shadows\":" << (o.shadows ? "true" : "false") << "}";
+  // Time-scheduled faults (from the request's start); the nudge and the box's
+  // removal depend on the Pilot's phase and are done by the trial loop.
+  std::string faults;
+  auto add = [&](const std::string& f) { faults += (faults.empty() ? "" : ",") + f; };
+  char f[256];
+  if (w.frame_drop > 0) {
+    std::snprintf(f, sizeof f, "{\"kind\":\"frame_drops\",\"rate\":%.3f}", w.frame_drop);
+    add(f);
+  }
+  if (w.occlusion_from_s >= 0) {
+    std::snprintf(f, sizeof f, "{\"kind\":\"occlude\",\"at_s\":%.3f,\"duration_s\":%.3f}", kRequestAtS + w.occlusion_from_s,
+                  w.occlusion_to_s - w.occlusion_from_s);
+    add(f);
+  }
+  if (w.slip_at_s >= 0) {
+    std::snprintf(f, sizeof f, "{\"kind\":\"odometry_slip\",\"at_s\":%.3f,\"dx_mm\":%.2f,\"dy_mm\":%.2f,\"dtheta_rad\":%.5f}",
+                  kRequestAtS + w.slip_at_s, w.slip.x, w.slip.y, w.slip.theta);
+    add(f);
+  }
+  if (!faults.empty()) j << ",\"faults\":[" << faults << "]";
+  j << "}";
+  return j.str();
+}
+
+sim::Scenario trialScenario(const eval::TrialSpec& spec, const SimEvalOptions& o) {
+  const eval::WorldConfig& w = spec.world;
+  char name[64];
+  std::snprintf(name, sizeof name, "<eval %s seed %llu trial %d>", eval::suiteName(spec.suite),
+                static_cast<unsigned long long>(spec.suite_seed), spec.index);
+  sim::Scenario sc = sim::parseScenario(trialScenarioJson(spec, o), name);
+  sc.has_request = true;
+  sc.request = spec.request;
+  if (spec.request.kind == msg::PilotRequest::kPushToPose) {
+    // The request's "world" frame is the robot's odometry frame, which
+    // starts at the robot's start pose.
+    const Pose g = w.robot.inverse() * Pose(spec.request.world_x_mm, spec.request.world_y_mm, spec.request.world_theta_rad);
+    sc.request.world_x_mm = static_cast<float>(g.x);
+    sc.request.world_y_mm = static_cast<float>(g.y);
+    sc.request.world_theta_rad = static_cast<float>(control::normalizeAngle(g.theta));
+  }
+  sc.world.legged = o.legged;
+  return sc;
+}
+
+eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, const SimEvalOptions& o) {
+  eval::TrialResult res;
+  res.index = spec.index;
+  res.fault = spec.fault;
+  const sim::Scenario sc = trialScenario(spec, o);
+  sim::SimOptions so;
+  so.seed = spec.sim.seed;
+  so.render = true;
+  so.supersample = o.supersample;
+  so.log_path = o.log_path;
+  so.log_frames_every = std::max(1, o.log_frames_every);
+  so.scripted_console = false;
+  // Objects and console outlive the simulation (its runtime unbinds them).
+  sim::StackOptions sto;
+  sto.target_spec_json = sc.target_spec_json;
+  sim::Stack stack(sto);
+  sim::ScriptedConsole console;
+  sim::Simulation s(sc, so);
+  stack.addTo(s);
+  s.add(console);
+  s.wire(std::string(HAKOBU_SOURCE_DIR) + "/MS/OPEN-R/MW/CONF/CONNECT.CFG");
+  s.start();
+  const control::Pilot& pilot = stack.pilot.pilot();
+  const bool is_goto = spec.request.kind == msg::PilotRequest::kGotoTarget;
+  const eval::WorldConfig& w = spec.world;
+  eval::TrialOutcome out;
+  out.box_start = trueBox(s, spec);
+  bool requested = false, push_began = false, nudged = false, removed = false, prev_touch = false;
+  double approach_from = -1, next_sample = 0, next_trace = 0;
+  int last_phase = -1, last_state = -1, last_cycles = -1;
+  std::uint64_t contacts_seen = 0;
+  const double budget = kRequestAtS + (spec.request.time_limit_s > 0 ? spec.request.time_limit_s : 180.0) + kHungMarginS;
+  while (s.timeS() < budget && !out.ended) {
+    s.advance(kStepS);
+    const double t = s.timeS();
+    if (!requested && t >= kRequestAtS) {
+      requested = true;
+      if (!console.send(sc.request)) throw std::runtime_error("nobody took the PilotRequest (no Cognition object wired)");
+    }
+    const Phase ph = pilot.phase();
+    // Contact onsets from MuJoCo's robot-box contacts in the step's motion frames.
+    const std::uint64_t c = s.stats().contact_frames;
+    const bool touch = c > contacts_seen;
+    contacts_seen = c;
+    const bool approaching = is_goto || ph == Phase::kApproach;
+    if (approaching && touch && !prev_touch) ++out.approach_contacts;
+    prev_touch = touch;
+    if (!push_began && ph == Phase::kPush) {
+      push_began = true;
+      if (spec.request.kind == msg::PilotRequest::kPushTarget) out.box_start = trueBox(s, spec);
+    }
+    // Faults that depend on the phase: the nudge a while into the approach.
+    if (ph == Phase::kApproach && approach_from < 0) approach_from = t;
+    if (w.nudge_at_s >= 0 && !nudged && approach_from >= 0 && t >= approach_from + w.nudge_at_s) {
+      nudged = true;
+      const sim::PlanePose b = s.world().boxPose();
+      const Pose nb = Pose(b.x_mm, b.y_mm, b.theta_rad) * w.nudge;
+      s.world().setBoxPose({nb.x, nb.y, nb.theta});
+    }
+    if (w.box_removed_at_s >= 0 && !removed && t >= kRequestAtS + w.box_removed_at_s) {
+      removed = true;   // behind the room's wall, out of any view
+      s.world().setBoxPose({5500.0, 0.0, 0.0});
+    }
+    if (o.trace && requested) {
+      const int st = static_cast<int>(pilot.state());
+      if (static_cast<int>(ph) != last_phase || st != last_state || pilot.cycles() != last_cycles || t >= next_trace) {
+        next_trace = std::floor(t) + 1.0;
+        last_phase = static_cast<int>(ph);
+        last_state = st;
+        last_cycles = pilot.cycles();
+        const Pose r = trueRobot(s);
+        const Box b = trueBox(s, spec);
+        const msg::TargetModel& m = console.lastTarget();
+        std::fprintf(o.trace,
+                     "t %6.2f phase %d state %d cycles %3d | truth robot (%5.0f %5.0f %6.1f) box (%5.0f %5.0f %6.1f)"
+                     " touch %d | model %s views %u (%5.0f %5.0f %6.1f) %3.0fx%3.0f res %d missing %02x view %u\n",
+                     t, last_phase, st, last_cycles, r.x, r.y, r.theta * 57.2958, b.pose.x, b.pose.y,
+                     b.pose.theta * 57.2958, touch ? 1 : 0, console.haveTarget() && m.present ? "yes" : "no ",
+                     m.views, m.x_mm, m.y_mm, m.orientation_rad * 57.2958, m.length_mm, m.width_mm, m.resolved,
+                     m.missing, m.view_status);
+      }
+    }
+    if (record_path && t >= next_sample) {
+      next_sample += 0.5;
+      res.path.push_back({t, trueRobot(s), trueBox(s, spec).pose, static_cast<std::uint8_t>(ph)});
+    }
+    for (const msg::PilotEvent& e : console.events())
+      if (e.request_id == sc.request.request_id) {
+        out.ended = true;
+        out.event = e;
+      }
+  }
+  // Exactly one event per request: a second one shortly after is a fault of its own.
+  int events = 0;
+  if (out.ended) {
+    s.advance(0.3);
+    for (const msg::PilotEvent& e : console.events()) events += e.request_id == sc.request.request_id;
+  }
+  out.box_end = trueBox(s, spec);
+  out.robot_end = trueRobot(s);
+  res.time_s = s.timeS() - kRequestAtS;
+  if (record_path) res.path.push_back({s.timeS(), out.robot_end, out.box_end.pose, 0});
+  s.finish();
+  eval::judge(spec, out, &res);
+  if (events > 1) {
+    res.success = false;
+    res.failure = "EXTRA_EVENTS";
+  }
+  if (removed && spec.fault == "removed") res.box_end = out.box_start;   // keep the plot readable
+  return res;
+}
+
+eval::TrialRunner simTrialRunner(const SimEvalOptions& o) {
+  return [o](const eval::TrialSpec& spec, bool record_path) { return runSimTrial(spec, record_path, o); };
+}
+
+}  // namespace hakobu::simdemo
