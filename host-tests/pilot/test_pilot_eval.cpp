@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <string>
+#include <unistd.h>
 
 #include "tools/eval/eval.h"
 
@@ -131,6 +133,36 @@ TEST(PilotEval, JsonHasTheIssuesShape) {
   EXPECT_EQ(j.find("world"), std::string::npos) << j;
   // Same seed, same numbers.
   EXPECT_EQ(resultsJson(runSuite(o, nullptr)), j);
+}
+
+TEST(PilotEval, WorkerProcessesGiveTheSameResultsAndACrashIsOneFailedTrial) {
+  SuiteOptions o;
+  o.suite = Suite::kGoto;
+  o.trials = 4;
+  o.seed = 3;
+  const SuiteResult serial = runSuite(o, nullptr);
+  o.jobs = 2;
+  int calls = 0;
+  const SuiteResult parallel = runSuite(o, [&](int, int) { ++calls; });
+  EXPECT_EQ(calls, 4);
+  ASSERT_EQ(parallel.results.size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(parallel.results[static_cast<std::size_t>(i)].index, i);
+    EXPECT_DOUBLE_EQ(parallel.results[static_cast<std::size_t>(i)].error_mm,
+                     serial.results[static_cast<std::size_t>(i)].error_mm);
+  }
+  EXPECT_EQ(resultsJson(parallel), resultsJson(serial));
+  // A trial whose process dies is counted, with the signal, and the others still run.
+  o.runner = [](const TrialSpec& spec, bool rec) {
+    if (spec.index == 2) ::kill(::getpid(), SIGKILL);
+    return runTrial(spec, rec);
+  };
+  const SuiteResult crashed = runSuite(o, nullptr);
+  ASSERT_EQ(crashed.results.size(), 4u);
+  EXPECT_EQ(crashed.results[2].failure, "CRASHED");
+  EXPECT_NE(crashed.results[2].text.find("signal 9"), std::string::npos) << crashed.results[2].text;
+  EXPECT_EQ(crashed.failures.at("CRASHED"), 1);
+  EXPECT_EQ(crashed.results[3].error_mm, serial.results[3].error_mm);
 }
 
 TEST(PilotEval, Percentile) {

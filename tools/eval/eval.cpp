@@ -383,7 +383,7 @@ std::string serializeResult(const TrialResult& r) {
   putText(o, r.text);
   putText(o, r.fault);
   o << ' ' << (std::isnan(r.error_mm) ? -1.0 : r.error_mm) << ' ' << r.error_deg << ' ' << r.time_s << ' '
-    << r.wall_s << ' ' << r.cpu_s << ' ' << r.cycles << ' ' << r.approach_contacts;
+    << r.wall_s << ' ' << r.cpu_s << ' ' << r.cycles << ' ' << r.approach_contacts << ' ' << r.odo_err_mm << ' ' << r.odo_err_deg;
   putPose(o, r.goal);
   putBox(o, r.box_start);
   putBox(o, r.box_end);
@@ -407,7 +407,7 @@ bool parseResult(const std::string& line, TrialResult* r) {
   if (!(in >> r->index >> r->success >> r->clean >> r->hung >> r->pilot_success >> r->within >> r->claim_wrong))
     return false;
   if (!getText(in, &r->failure) || !getText(in, &r->text) || !getText(in, &r->fault)) return false;
-  if (!(in >> r->error_mm >> r->error_deg >> r->time_s >> r->wall_s >> r->cpu_s >> r->cycles >> r->approach_contacts)) return false;
+  if (!(in >> r->error_mm >> r->error_deg >> r->time_s >> r->wall_s >> r->cpu_s >> r->cycles >> r->approach_contacts >> r->odo_err_mm >> r->odo_err_deg)) return false;
   if (r->error_mm < 0) r->error_mm = std::nan("");
   if (!getPose(in, &r->goal) || !getBox(in, &r->box_start) || !getBox(in, &r->box_end)) return false;
   std::size_t n = 0;
@@ -448,33 +448,41 @@ TrialResult runOne(const SuiteOptions& o, int i) {
   return r;
 }
 
-// Worker processes: worker k runs trials first+k, first+k+jobs, ... and
-// writes one line per result to its pipe.  Each trial's world lives and
-// dies in its worker (no shared simulator or GL state between trials that
-// run at once).  Returns false when a worker died without its results.
+// Worker processes: every trial runs in a child process of its own (at most
+// jobs at once), which writes its result as one line to a pipe.  A trial's
+// world lives and dies in its process (no simulator or GL state shared
+// between trials), and a trial that crashes is counted as CRASHED rather
+// than taking the suite down.
 bool runParallel(const SuiteOptions& o, std::vector<TrialResult>* out, const std::function<void(int, int)>& progress,
                  std::string* error) {
   const int jobs = std::max(1, std::min(o.jobs, o.trials));
-  std::vector<int> fds(static_cast<std::size_t>(jobs), -1);
-  std::vector<pid_t> pids(static_cast<std::size_t>(jobs), -1);
+  struct Child {
+    pid_t pid;
+    int fd;
+    int index;
+    std::string acc;
+  };
+  std::vector<Child> running;
+  int next = o.first, got = 0;
+  const int end = o.first + o.trials;
   std::fflush(stdout);
   std::fflush(stderr);
-  for (int k = 0; k < jobs; ++k) {
-    int p[2];
-    if (::pipe(p) != 0) {
-      *error = std::string("pipe: ") + std::strerror(errno);
-      return false;
-    }
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-      *error = std::string("fork: ") + std::strerror(errno);
-      return false;
-    }
-    if (pid == 0) {
-      ::close(p[0]);
-      for (int j = 0; j < k; ++j) ::close(fds[static_cast<std::size_t>(j)]);
-      for (int i = o.first + k; i < o.first + o.trials; i += jobs) {
-        const std::string line = serializeResult(runOne(o, i)) + "\n";
+  while (next < end || !running.empty()) {
+    while (next < end && static_cast<int>(running.size()) < jobs) {
+      int p[2];
+      if (::pipe(p) != 0) {
+        *error = std::string("pipe: ") + std::strerror(errno);
+        return false;
+      }
+      const pid_t pid = ::fork();
+      if (pid < 0) {
+        *error = std::string("fork: ") + std::strerror(errno);
+        return false;
+      }
+      if (pid == 0) {
+        ::close(p[0]);
+        for (const Child& c : running) ::close(c.fd);
+        const std::string line = serializeResult(runOne(o, next)) + "\n";
         std::size_t done = 0;
         while (done < line.size()) {
           const ssize_t w = ::write(p[1], line.data() + done, line.size() - done);
@@ -482,69 +490,57 @@ bool runParallel(const SuiteOptions& o, std::vector<TrialResult>* out, const std
           if (w <= 0) ::_exit(3);
           done += static_cast<std::size_t>(w);
         }
+        ::close(p[1]);
+        ::_exit(0);
       }
       ::close(p[1]);
-      ::_exit(0);
+      running.push_back({pid, p[0], next, std::string()});
+      ++next;
     }
-    ::close(p[1]);
-    fds[static_cast<std::size_t>(k)] = p[0];
-    pids[static_cast<std::size_t>(k)] = pid;
-  }
-  std::vector<std::string> partial(static_cast<std::size_t>(jobs));
-  int open = jobs, got = 0;
-  bool ok = true;
-  while (open > 0) {
     std::vector<pollfd> pf;
-    for (int k = 0; k < jobs; ++k)
-      if (fds[static_cast<std::size_t>(k)] >= 0) pf.push_back({fds[static_cast<std::size_t>(k)], POLLIN, 0});
+    for (const Child& c : running) pf.push_back({c.fd, POLLIN, 0});
     if (::poll(pf.data(), pf.size(), -1) < 0) {
       if (errno == EINTR) continue;
       *error = std::string("poll: ") + std::strerror(errno);
       return false;
     }
-    for (const pollfd& q : pf) {
-      if (!(q.revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      const int k = static_cast<int>(std::find(fds.begin(), fds.end(), q.fd) - fds.begin());
+    for (std::size_t k = 0; k < pf.size(); ++k) {
+      if (!(pf[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      auto it = std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.fd == pf[k].fd; });
       char buf[65536];
-      const ssize_t n = ::read(q.fd, buf, sizeof buf);
+      const ssize_t n = ::read(it->fd, buf, sizeof buf);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        ::close(q.fd);
-        fds[static_cast<std::size_t>(k)] = -1;
-        --open;
+      if (n > 0) {
+        it->acc.append(buf, static_cast<std::size_t>(n));
         continue;
       }
-      std::string& acc = partial[static_cast<std::size_t>(k)];
-      acc.append(buf, static_cast<std::size_t>(n));
-      std::size_t nl;
-      while ((nl = acc.find('\n')) != std::string::npos) {
-        TrialResult r;
-        if (!parseResult(acc.substr(0, nl), &r)) {
-          *error = "a worker sent a result that does not parse";
-          ok = false;
-        } else {
-          out->push_back(std::move(r));
-          ++got;
-          if (progress) progress(got, o.trials);
-        }
-        acc.erase(0, nl + 1);
+      // End of the child's output: its result, or a crash.
+      ::close(it->fd);
+      int st = 0;
+      ::waitpid(it->pid, &st, 0);
+      TrialResult r;
+      const std::size_t nl = it->acc.find('\n');
+      if (nl == std::string::npos || !parseResult(it->acc.substr(0, nl), &r) || !WIFEXITED(st) ||
+          WEXITSTATUS(st) != 0) {
+        r = TrialResult();
+        r.index = it->index;
+        r.hung = false;
+        r.success = false;
+        char why[96];
+        r.failure = "CRASHED";
+        std::snprintf(why, sizeof why, "trial process ended by %s %d", WIFSIGNALED(st) ? "signal" : "exit status",
+                      WIFSIGNALED(st) ? WTERMSIG(st) : WEXITSTATUS(st));
+        r.text = why;
+        r.error_mm = std::nan("");
       }
+      out->push_back(std::move(r));
+      running.erase(it);
+      ++got;
+      if (progress) progress(got, o.trials);
     }
-  }
-  for (pid_t pid : pids) {
-    int st = 0;
-    ::waitpid(pid, &st, 0);
-    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
-      ok = false;
-      *error = "a worker process failed (status " + std::to_string(st) + ")";
-    }
-  }
-  if (got != o.trials) {
-    ok = false;
-    if (error->empty()) *error = "workers returned " + std::to_string(got) + " of " + std::to_string(o.trials) + " results";
   }
   std::sort(out->begin(), out->end(), [](const TrialResult& a, const TrialResult& b) { return a.index < b.index; });
-  return ok;
+  return true;
 }
 
 }  // namespace
@@ -557,7 +553,9 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
   s.jobs = std::max(1, o.jobs);
   const auto w0 = std::chrono::steady_clock::now();
   std::vector<TrialResult> all;
-  if (o.jobs > 1 && o.trials > 1) {
+  // Simulator trials always run in processes of their own (a crash is one
+  // failed trial); plan-world trials in this process unless jobs > 1.
+  if ((o.jobs > 1 || o.runner) && o.trials > 1) {
     std::string error;
     if (!runParallel(o, &all, progress, &error)) throw std::runtime_error("hakobu eval: " + error);
   } else {
@@ -567,10 +565,13 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
     }
   }
   s.wall_total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  std::vector<double> em, ed, ts, cy, ws, cs;
+  std::vector<double> em, ed, ts, cy, ws, cs, om, od;
   for (TrialResult& r : all) {
     if (r.success) ++s.successes;
     if (r.hung) ++s.hung;
+    else if (r.failure == "CRASHED") {
+      // no final pose to score
+    }
     // Faults: errors of the trials that ended in success (a clean failure
     // has no final pose to score).
     else if (o.suite != Suite::kFaults || r.pilot_success) {
@@ -581,6 +582,10 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
     }
     ws.push_back(r.wall_s);
     cs.push_back(r.cpu_s);
+    if (r.odo_err_mm >= 0) {
+      om.push_back(r.odo_err_mm);
+      od.push_back(r.odo_err_deg);
+    }
     s.cpu_total_s += r.cpu_s;
     if (!r.hung && r.claim_wrong) {
       ++s.claims_wrong;
@@ -600,6 +605,10 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
   s.cycles_median = percentile(cy, 0.5);
   s.wall_median_s = percentile(ws, 0.5);
   s.cpu_median_s = percentile(cs, 0.5);
+  if (!om.empty()) {
+    s.odo_err_mm_median = percentile(om, 0.5);
+    s.odo_err_deg_median = percentile(od, 0.5);
+  }
   return s;
 }
 
@@ -626,6 +635,11 @@ std::string resultsTable(const SuiteResult& r) {
                 " show)\n",
                 r.claims_wrong, r.trials - r.hung, r.claimed_success_wrongly);
   o << line;
+  if (r.odo_err_mm_median >= 0) {
+    std::snprintf(line, sizeof line, "odometry vs truth at the end: %.0f mm, %.1f deg (medians)\n", r.odo_err_mm_median,
+                  r.odo_err_deg_median);
+    o << line;
+  }
   std::snprintf(line, sizeof line,
                 "time per trial: %.2f s CPU, %.2f s wall (medians); %.1f s CPU in all trials, %.1f s wall for the"
                 " suite with %d job%s\n",

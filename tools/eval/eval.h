@@ -75,6 +75,7 @@ struct TrialResult {
   double cpu_s = 0.0;          // CPU time of the process running it (renderer threads included)
   int cycles = 0;
   int approach_contacts = 0;  // separate contacts while approaching
+  double odo_err_mm = -1.0, odo_err_deg = -1.0;   // the robot's odometry against the truth at the end (<0: unknown)
   Pose goal;                  // goto: robot goal; push/pushto: box goal (true world)
   Box box_start, box_end;
   std::vector<Sample> path;   // every 0.5 s (when recorded)
@@ -113,6 +114,7 @@ struct SuiteResult {
   int claimed_success_wrongly = 0;
   double wall_median_s = 0.0, wall_total_s = 0.0;   // per trial; the whole suite
   double cpu_median_s = 0.0, cpu_total_s = 0.0;     // per trial; all trials
+  double odo_err_mm_median = -1.0, odo_err_deg_median = -1.0;   // odometry vs truth at the end (<0: unknown)
   int jobs = 1;
   std::map<std::string, int> failures;
   std::vector<TrialResult> results;

@@ -143,6 +143,11 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
   out.box_start = trueBox(s, spec);
   bool requested = false, push_began = false, nudged = false, removed = false, prev_touch = false;
   double approach_from = -1, next_sample = 0, next_trace = 0;
+  // The robot's belief in the world frame: its odometry from the start pose.
+  const auto believed = [&] {
+    const control::Pose2D& p = stack.locomotion.odometry().pose();
+    return w.robot * Pose(p.x, p.y, p.theta);
+  };
   int last_phase = -1, last_state = -1, last_cycles = -1;
   std::uint64_t contacts_seen = 0;
   const double budget = kRequestAtS + (spec.request.time_limit_s > 0 ? spec.request.time_limit_s : 180.0) + kHungMarginS;
@@ -187,11 +192,14 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
         const Pose r = trueRobot(s);
         const Box b = trueBox(s, spec);
         const msg::TargetModel& m = console.lastTarget();
+        const Pose bel = believed();
         std::fprintf(o.trace,
                      "t %6.2f phase %d state %d cycles %3d | truth robot (%5.0f %5.0f %6.1f) box (%5.0f %5.0f %6.1f)"
-                     " touch %d | model %s views %u (%5.0f %5.0f %6.1f) %3.0fx%3.0f res %d missing %02x view %u\n",
+                     " touch %d | odometry off %3.0f mm %5.1f deg | model %s views %u (%5.0f %5.0f %6.1f) %3.0fx%3.0f"
+                     " res %d missing %02x view %u\n",
                      t, last_phase, st, last_cycles, r.x, r.y, r.theta * 57.2958, b.pose.x, b.pose.y,
-                     b.pose.theta * 57.2958, touch ? 1 : 0, console.haveTarget() && m.present ? "yes" : "no ",
+                     b.pose.theta * 57.2958, touch ? 1 : 0, std::hypot(bel.x - r.x, bel.y - r.y),
+                     control::angleDiff(bel.theta, r.theta) * 57.2958, console.haveTarget() && m.present ? "yes" : "no ",
                      m.views, m.x_mm, m.y_mm, m.orientation_rad * 57.2958, m.length_mm, m.width_mm, m.resolved,
                      m.missing, m.view_status);
       }
@@ -199,6 +207,7 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
     if (record_path && t >= next_sample) {
       next_sample += 0.5;
       res.path.push_back({t, trueRobot(s), trueBox(s, spec).pose, static_cast<std::uint8_t>(ph)});
+      res.believed_path.push_back(believed());
     }
     for (const msg::PilotEvent& e : console.events())
       if (e.request_id == sc.request.request_id) {
@@ -214,6 +223,11 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
   }
   out.box_end = trueBox(s, spec);
   out.robot_end = trueRobot(s);
+  {
+    const Pose bel = believed();
+    res.odo_err_mm = std::hypot(bel.x - out.robot_end.x, bel.y - out.robot_end.y);
+    res.odo_err_deg = std::fabs(control::angleDiff(bel.theta, out.robot_end.theta)) * 57.29577951308232;
+  }
   res.time_s = s.timeS() - kRequestAtS;
   if (record_path) res.path.push_back({s.timeS(), out.robot_end, out.box_end.pose, 0});
   s.finish();
