@@ -161,7 +161,9 @@ TEST(SimEvalTrial, NoBoxInTheWorldFailsWithTargetLost) {
   eval::TrialSpec s = eval::makeTrial(eval::Suite::kGoto, 1, 1, eval::WorldKind::kSim);
   s.world.box_removed_at_s = 0.0;   // gone before the request: nothing to find
   s.request.time_limit_s = 40.0f;
-  const eval::TrialResult r = simdemo::runSimTrial(s, false, quick());
+  simdemo::SimEvalOptions o = quick();
+  o.render = false;   // nothing to see anyway
+  const eval::TrialResult r = simdemo::runSimTrial(s, false, o);
   EXPECT_FALSE(r.hung);
   EXPECT_FALSE(r.success);
   EXPECT_FALSE(r.pilot_success);
@@ -176,7 +178,9 @@ TEST(SimEvalTrial, StartingInTheBoxCountsAMuJoCoContact) {
   const double front = 0.5 * s.world.box.size_x_mm;
   s.world.robot = s.world.box.pose * Pose(front + control::pilot::defaultFootprint().front_mm - 40.0, 0.0, 3.14159265358979);
   s.request.time_limit_s = 20.0f;
-  const eval::TrialResult r = simdemo::runSimTrial(s, true, quick());
+  simdemo::SimEvalOptions o = quick();
+  o.render = false;   // the contact is MuJoCo's, whatever the Pilot sees
+  const eval::TrialResult r = simdemo::runSimTrial(s, true, o);
   EXPECT_GE(r.approach_contacts, 1);
   EXPECT_FALSE(r.success);
   ASSERT_FALSE(r.path.empty());

@@ -6,12 +6,12 @@
 # and build/bench/pilot-SUITE/ (report.md, trajectories.png, errors.png).
 # The full runs quoted in issue 8 use --trials 200 (see README).
 # Usage: tools/bench/pilot.sh BUILD_DIR MIPS_DIR
-#   PILOT_BENCH_TRIALS   MuJoCo trials per suite (default 12: about 2-3 min CPU in all)
+#   PILOT_BENCH_TRIALS   MuJoCo trials per suite (default 10: about 2.5 min CPU in all; pushto trials cost most)
 #   PILOT_BENCH_PLAN     plan-world trials per suite (default 50; 0: skip)
 #   PILOT_BENCH_JOBS     worker processes (default 2)
 set -uo pipefail
 BUILD=${1:-build/host}
-TRIALS=${PILOT_BENCH_TRIALS:-12}
+TRIALS=${PILOT_BENCH_TRIALS:-10}
 PLAN=${PILOT_BENCH_PLAN:-50}
 JOBS=${PILOT_BENCH_JOBS:-2}
 bin="$BUILD/bin/hakobu"

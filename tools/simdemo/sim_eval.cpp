@@ -121,7 +121,7 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
   const sim::Scenario sc = trialScenario(spec, o);
   sim::SimOptions so;
   so.seed = spec.sim.seed;
-  so.render = true;
+  so.render = o.render;
   so.supersample = o.supersample;
   so.log_path = o.log_path;
   so.log_frames_every = std::max(1, o.log_frames_every);
