@@ -8,7 +8,8 @@ namespace hakobu::locomotion {
 namespace {
 
 constexpr double kFrameS = ers7::kMotionFramePeriodUs * 1e-6;
-constexpr std::uint32_t kStatusEveryMessages = 4;   // 128 ms with 4-frame messages
+constexpr std::uint32_t kStatusEveryFrames = 16;    // unchanged status at least every 128 ms
+constexpr std::uint32_t kOdometryEveryFrames = 4;   // odometry every 32 ms, whatever the message size
 
 std::int32_t toUrad(double rad) { return static_cast<std::int32_t>(std::lround(rad * 1e6)); }
 
@@ -157,9 +158,14 @@ void LocomotionObject::generate(msg::EffectorCommand* out) {
   const control::WalkCounters& after = walk_.counters();
   out->clipped = (after.clipped_joints - before.clipped_joints) + (after.ik_failures - before.ik_failures) +
                  (after.clipped_strokes - before.clipped_strokes);
-  msg::Odometry o;
-  odometry_.fill(&o, t0_us_ + static_cast<std::uint64_t>(frame_) * ers7::kMotionFramePeriodUs);
-  if (odometry_out_.connected() && !odometry_out_.send(o)) ++counters_.odometry_refused;
+  frames_since_odometry_ += out->num_frames;
+  if (frames_since_odometry_ >= kOdometryEveryFrames) {
+    frames_since_odometry_ = 0;
+    msg::Odometry o;
+    odometry_.fill(&o, t0_us_ + static_cast<std::uint64_t>(frame_) * ers7::kMotionFramePeriodUs);
+    if (odometry_out_.connected() && !odometry_out_.send(o)) ++counters_.odometry_refused;
+  }
+  frames_since_status_ += out->num_frames;
   publishStatus(false);
 }
 
@@ -167,15 +173,14 @@ void LocomotionObject::publishStatus(bool force) {
   msg::WaypointStatus s;
   executor_.fillStatus(&s, t0_us_ + static_cast<std::uint64_t>(frame_) * ers7::kMotionFramePeriodUs);
   s.clipped = clippedTotal();
-  ++messages_since_status_;
-  if (!force && sameStatus(s, last_status_) && messages_since_status_ < kStatusEveryMessages) return;
+  if (!force && sameStatus(s, last_status_) && frames_since_status_ < kStatusEveryFrames) return;
   if (!status_.connected()) return;
   if (!status_.send(s)) {
     ++counters_.status_refused;
     return;
   }
   last_status_ = s;
-  messages_since_status_ = 0;
+  frames_since_status_ = 0;
 }
 
 }  // namespace hakobu::locomotion

@@ -3,7 +3,7 @@
 //
 //   subject   Effector  EffectorCommand (OVirtualRobotComm)  kReject; sent when the
 //                       robot comm asserts ready (OPEN-R's ReadyEffector)
-//   subject   Odometry  Odometry        (Cognition)          one per effector message
+//   subject   Odometry  Odometry        (Cognition)          every 4 motion frames (32 ms)
 //   subject   Status    WaypointStatus  (Cognition)          on every change, else every 128 ms
 //   observes  Sensor    SensorFrame     (OVirtualRobotComm)  newest wins, depth 2
 //   observes  Waypoints WaypointQueue   (Cognition)          reject, depth 4
@@ -17,9 +17,14 @@
 // there to the stance at their speed limits).
 //
 // Safety: WaypointQueue kEmergencyStop freezes the joints from the next
-// frame generated (frames already sent still play: at most
-// frames_per_message * 2 frames are in flight); any later queue releases
-// it.  A plan left without a new WaypointQueue for plan_watchdog_us is
+// frame generated; any later queue releases it.  Frames already handed to
+// the robot comm still play (OPEN-R has no way to take back a command
+// vector it holds), so at most frames_per_message * messages_in_flight
+// frames move after a stop.  The defaults, one-frame messages with one in
+// flight, keep that to the one motion frame the robot comm holds: all
+// motion halts within one motion frame (test: EmergencyStopLatency*).
+// Several-frame messages (fewer messages, more slack against a late
+// ReadyEffector on the robot) are a configuration away, at that latency.  A plan left without a new WaypointQueue for plan_watchdog_us is
 // aborted (counted).  Clipped commands are counted in WaypointStatus.clipped.
 #pragma once
 
@@ -41,8 +46,9 @@
 namespace hakobu::locomotion {
 
 struct LocomotionConfig {
-  std::uint32_t frames_per_message = 4;        // 8 ms frames per EffectorCommand (1..16)
-  std::uint32_t messages_in_flight = 2;        // effector messages sent ahead (double buffering)
+  // Frames played after an emergency stop: up to frames_per_message * messages_in_flight.
+  std::uint32_t frames_per_message = 1;        // 8 ms frames per EffectorCommand (1..16)
+  std::uint32_t messages_in_flight = 1;        // effector messages sent ahead of the one playing
   std::uint64_t plan_watchdog_us = 10000000;   // abort a plan with no new queue for this long (0: off)
   control::ExecutorLimits limits;
   control::WalkParams walk;
@@ -120,7 +126,8 @@ class LocomotionObject : public hal::Object {
   msg::EffectorCommand pending_{};      // built, not yet accepted
   bool have_pending_ = false;
   msg::WaypointStatus last_status_{};
-  std::uint32_t messages_since_status_ = 0;
+  std::uint32_t frames_since_status_ = 0;
+  std::uint32_t frames_since_odometry_ = 0;
   LocomotionCounters counters_;
 };
 

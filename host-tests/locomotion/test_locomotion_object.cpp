@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -131,8 +132,27 @@ TEST(LocomotionObject, PortsMatchStubCfgAndConnectCfg) {
   EXPECT_EQ(lines, 6);
 }
 
+TEST(LocomotionObject, SendsNothingUntilItKnowsThePostureThenOneFrameAtATime) {
+  Rig r;   // defaults: one-frame messages, one in flight
+  r.ready(3);
+  EXPECT_TRUE(r.cap.effector.empty());
+  r.standing();
+  ASSERT_EQ(r.cap.effector.size(), 1u);
+  r.ready(7);
+  ASSERT_EQ(r.cap.effector.size(), 8u);
+  for (std::size_t i = 0; i < r.cap.effector.size(); ++i) {
+    EXPECT_EQ(r.cap.effector[i].num_frames, 1u);
+    EXPECT_EQ(r.cap.effector[i].first_frame, i);
+    EXPECT_EQ(r.cap.effector[i].timestamp_us, r.clock.t + 8000u * i);
+  }
+  EXPECT_EQ(r.cap.odometry.size(), 2u);   // every 4 frames
+}
+
 TEST(LocomotionObject, SendsNothingUntilItKnowsThePostureThenDoubleBuffers) {
-  Rig r;
+  LocomotionConfig c;
+  c.frames_per_message = 4;
+  c.messages_in_flight = 2;
+  Rig r(c);
   r.ready(3);
   EXPECT_TRUE(r.cap.effector.empty());
   r.standing();
@@ -157,8 +177,9 @@ TEST(LocomotionObject, WalksAPlanAndReportsOdometryAndStatus) {
   ASSERT_FALSE(r.cap.status.empty());
   EXPECT_EQ(r.cap.status.back().state, msg::WaypointStatus::kRunning);
   EXPECT_EQ(r.cap.status.back().queue_id, 42u);
-  for (int i = 0; i < 400 && r.obj.executor().state() == msg::WaypointStatus::kRunning; ++i) r.ready(1);
+  for (int i = 0; i < 1600 && r.obj.executor().state() == msg::WaypointStatus::kRunning; ++i) r.ready(1);
   EXPECT_EQ(r.obj.executor().state(), msg::WaypointStatus::kDone);
+  r.ready(4);   // the odometry of the last frames
   const msg::Odometry& o = r.cap.odometry.back();
   const control::Pose2D goal = control::Pose2D() * control::Pose2D(300, 0, 0.5);
   EXPECT_NEAR(o.x_mm, goal.x, 10);
@@ -182,13 +203,13 @@ TEST(LocomotionObject, EmergencyStopFreezesTheNextFrames) {
   Rig r;
   r.standing();
   r.deliver("Waypoints", plan(msg::WaypointQueue::kReplace, 1, msg::Waypoint::kEgocentric, 1000, 0, 0));
-  r.ready(40);
+  r.ready(160);
   const msg::EffectorCommand last = r.cap.effector.back();
   r.deliver("Waypoints", plan(msg::WaypointQueue::kEmergencyStop, 2));
   EXPECT_EQ(r.obj.executor().state(), msg::WaypointStatus::kStopped);
   const std::size_t n = r.cap.effector.size();
-  r.ready(5);
-  ASSERT_EQ(r.cap.effector.size(), n + 5);
+  r.ready(8);
+  ASSERT_EQ(r.cap.effector.size(), n + 8);
   for (std::size_t i = n; i < r.cap.effector.size(); ++i)
     for (std::uint32_t f = 0; f < r.cap.effector[i].num_frames; ++f)
       for (int j = 0; j < ers7::kNumJoints; ++j)
@@ -197,7 +218,7 @@ TEST(LocomotionObject, EmergencyStopFreezesTheNextFrames) {
   // A new plan releases the stop.
   r.deliver("Waypoints", plan(msg::WaypointQueue::kReplace, 3, msg::Waypoint::kTurn, 0, 0, 0.3f));
   EXPECT_FALSE(r.obj.walk().stopped());
-  for (int i = 0; i < 300 && r.obj.executor().state() == msg::WaypointStatus::kRunning; ++i) r.ready(1);
+  for (int i = 0; i < 1200 && r.obj.executor().state() == msg::WaypointStatus::kRunning; ++i) r.ready(1);
   EXPECT_EQ(r.obj.executor().state(), msg::WaypointStatus::kDone);
 }
 
@@ -205,7 +226,7 @@ TEST(LocomotionObject, EmergencyStopRewritesAMessageTheRobotCommRefused) {
   Rig r;
   r.standing();
   r.deliver("Waypoints", plan(msg::WaypointQueue::kReplace, 1, msg::Waypoint::kEgocentric, 1000, 0, 0));
-  r.ready(30);
+  r.ready(120);
   const msg::EffectorCommand last = r.cap.effector.back();
   r.cap.refuse_effector = true;
   r.ready(1);   // built, refused: pending
@@ -224,12 +245,12 @@ TEST(LocomotionObject, PlanWatchdogAbortsAPlanNobodyRefreshes) {
   Rig r(c);
   r.standing();
   r.deliver("Waypoints", plan(msg::WaypointQueue::kReplace, 5, msg::Waypoint::kEgocentric, 3000, 0, 0));
-  r.ready(25);   // 0.8 s
+  r.ready(100);   // 0.8 s
   EXPECT_EQ(r.obj.executor().state(), msg::WaypointStatus::kRunning);
-  r.ready(10);   // past 1 s
+  r.ready(40);   // past 1 s
   EXPECT_EQ(r.obj.counters().plan_watchdog_aborts, 1u);
   EXPECT_EQ(r.obj.executor().state(), msg::WaypointStatus::kAborted);
-  r.ready(100);
+  r.ready(400);
   EXPECT_FALSE(r.obj.walk().walking());
   EXPECT_EQ(r.cap.status.back().state, msg::WaypointStatus::kAborted);
 }
@@ -243,7 +264,7 @@ TEST(LocomotionObject, HeadCommandsMoveTheHeadJoints) {
   h.pan_rad = 0.6f;
   h.nod_rad = 0.3f;
   r.deliver("Head", h);
-  r.ready(50);
+  r.ready(200);
   const msg::EffectorCommand& e = r.cap.effector.back();
   EXPECT_EQ(e.joint_urad[e.num_frames - 1][ers7::kHeadTilt], -400000);
   EXPECT_EQ(e.joint_urad[e.num_frames - 1][ers7::kHeadPan], 600000);
@@ -269,9 +290,91 @@ TEST(LocomotionObject, CalibrationCompensatesTheCommandAndCorrectsOdometry) {
   r.obj.setCalibration(cal, true);
   r.standing();
   r.deliver("Waypoints", plan(msg::WaypointQueue::kReplace, 1, msg::Waypoint::kEgocentric, 100, 0, 0));
-  r.ready(8);
+  r.ready(32);
   // The legs are commanded faster than the executor asks: 1 / 0.8.
   EXPECT_NEAR(r.obj.walk().target().vx_mm_s, r.obj.executor().velocity().vx_mm_s / 0.8, 1.0);
-  for (int i = 0; i < 300 && r.obj.executor().state() == msg::WaypointStatus::kRunning; ++i) r.ready(1);
+  for (int i = 0; i < 1200 && r.obj.executor().state() == msg::WaypointStatus::kRunning; ++i) r.ready(1);
+  r.ready(4);
   EXPECT_NEAR(r.cap.odometry.back().x_mm, 100, 10);
+}
+
+namespace {
+
+// A robot comm as OVirtualRobotComm behaves (and tools/sim's): one frame
+// played per 8 ms motion frame from the messages in the order received;
+// ready asserted each time a whole message has played.
+struct Player {
+  Rig& r;
+  std::size_t message = 0;     // index into r.cap.effector of the one playing
+  std::uint32_t frame = 0;     // next frame in it
+  std::int32_t played[ers7::kNumJoints] = {};
+  std::uint32_t starved = 0;
+  explicit Player(Rig& rig) : r(rig) {}
+  // Plays one motion frame; true when some joint moved from the frame before.
+  bool play() {
+    if (message >= r.cap.effector.size()) {
+      ++starved;
+      return false;
+    }
+    const msg::EffectorCommand& e = r.cap.effector[message];
+    bool moved = false;
+    for (int j = 0; j < ers7::kNumJoints; ++j) {
+      moved = moved || e.joint_urad[frame][j] != played[j];
+      played[j] = e.joint_urad[frame][j];
+    }
+    if (++frame >= e.num_frames) {
+      frame = 0;
+      ++message;
+      r.ready(1);   // may send the next message at once
+    }
+    return moved;
+  }
+};
+
+// Motion frames that still move after an emergency stop arrives while
+// walking, worst over the stop's phase against the message boundaries.
+int worstStopLatency(const LocomotionConfig& c, std::uint32_t* starved) {
+  Rig r(c);
+  Player pl(r);
+  r.standing();
+  int worst = 0;
+  for (int phase = 0; phase < 16; ++phase) {
+    r.deliver("Waypoints", plan(msg::WaypointQueue::kReplace, 10u + phase, msg::Waypoint::kEgocentric, 2000, 0, 0.5f));
+    int moving = 0;
+    for (int i = 0; i < 150 + phase; ++i) moving += pl.play();
+    EXPECT_GT(moving, 100) << "walking before the stop, phase " << phase;
+    r.deliver("Waypoints", plan(msg::WaypointQueue::kEmergencyStop, 100u + phase));
+    int last_moving = 0;
+    for (int i = 1; i <= 40; ++i)
+      if (pl.play()) last_moving = i;
+    if (last_moving > worst) worst = last_moving;
+  }
+  *starved = pl.starved;
+  return worst;
+}
+
+}  // namespace
+
+// Issue 7, safety: all motion halts within one motion frame of an
+// emergency stop.  Measured in motion frames played by the robot comm.
+TEST(LocomotionObject, EmergencyStopLatencyIsOneMotionFrameAtMost) {
+  std::uint32_t starved = 0;
+  const int frames = worstStopLatency(LocomotionConfig{}, &starved);
+  std::printf("e-stop latency (1-frame messages, 1 in flight): %d motion frame(s) at worst\n", frames);
+  EXPECT_LE(frames, 1) << "motion frames played after the stop";
+  EXPECT_EQ(starved, 0u) << "the robot comm ran out of commands";
+}
+
+// The same measure with several-frame, double-buffered messages: the
+// frames already handed over play on (what the default avoids).
+TEST(LocomotionObject, EmergencyStopLatencyGrowsWithFramesInFlight) {
+  LocomotionConfig c;
+  c.frames_per_message = 4;
+  c.messages_in_flight = 2;
+  std::uint32_t starved = 0;
+  const int frames = worstStopLatency(c, &starved);
+  std::printf("e-stop latency (4-frame messages, 2 in flight): %d motion frames at worst\n", frames);
+  EXPECT_GT(frames, 4);
+  EXPECT_LE(frames, 8);
+  EXPECT_EQ(starved, 0u);
 }
