@@ -20,6 +20,7 @@ using Phase = control::Pilot::Phase;
 constexpr double kStepS = 0.032;      // the loop's step (one sensor frame)
 constexpr double kRequestAtS = 0.5;   // the request goes out after the first frames
 constexpr double kHungMarginS = 20;   // no event this long after the request's own limit: hung
+constexpr double kTippedRad = 0.5;    // the box tilted further than this: it fell over
 
 Box trueBox(sim::Simulation& s, const eval::TrialSpec& spec) {
   Box b = spec.world.box;   // sizes
@@ -149,6 +150,7 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
     return w.robot * Pose(p.x, p.y, p.theta);
   };
   int last_phase = -1, last_state = -1, last_cycles = -1;
+  double max_tilt = 0;   // the box's up axis from vertical, the most it reached (rad)
   std::uint64_t contacts_seen = 0;
   const double budget = kRequestAtS + (spec.request.time_limit_s > 0 ? spec.request.time_limit_s : 180.0) + kHungMarginS;
   while (s.timeS() < budget && !out.ended) {
@@ -204,6 +206,7 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
                      m.missing, m.view_status);
       }
     }
+    max_tilt = std::max(max_tilt, s.world().boxTilt());
     if (record_path && t >= next_sample) {
       next_sample += 0.5;
       res.path.push_back({t, trueRobot(s), trueBox(s, spec).pose, static_cast<std::uint8_t>(ph)});
@@ -232,6 +235,16 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
   if (record_path) res.path.push_back({s.timeS(), out.robot_end, out.box_end.pose, 0});
   s.finish();
   eval::judge(spec, out, &res);
+  // A box that tipped over has no meaningful heading: the truth says failed, whatever the numbers.
+  if (max_tilt > kTippedRad && !removed && (spec.suite != eval::Suite::kFaults || res.pilot_success)) {
+    res.success = false;
+    res.within = false;
+    res.claim_wrong = res.pilot_success;
+    char why[48];
+    std::snprintf(why, sizeof why, " (box tilted %.0f deg)", max_tilt * 57.29577951308232);
+    res.failure = "BOX_TIPPED";
+    res.text += why;
+  }
   if (events > 1) {
     res.success = false;
     res.failure = "EXTRA_EVENTS";
