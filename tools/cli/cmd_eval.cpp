@@ -28,6 +28,8 @@ void usage(FILE* f) {
                "                seed) and print what it was and how it ended; --log records it for\n"
                "                `hakobu replay` (sim world only)\n"
                "  --trace       with --trial, sim: a line per Pilot change and per second on stderr\n"
+               "  --walk-noise X  sim: scale the simulator's walk error (default 1; 0: exact odometry, to\n"
+               "                tell planner failures from odometry drift)\n"
                "  --shadows     sim: the sun casts shadows (twice the render cost; off by default)\n"
                "  --legged      the simulator's legged mode (refused until the simulator has one)\n"
                "Defaults: --trials 200 --seed 1 --world sim --jobs 1.\n");
@@ -126,6 +128,15 @@ int runEval(int argc, char** argv) {
       so.log_path = v;
     } else if (a == "--legged") {
       o.legged = true;
+    } else if (a == "--walk-noise") {
+      const char* v = value("--walk-noise");
+      if (!v) return 2;
+      char* end = nullptr;
+      so.walk_noise = std::strtod(v, &end);
+      if (end == v || *end || !(so.walk_noise >= 0.0 && so.walk_noise <= 10.0)) {
+        std::fprintf(stderr, "hakobu eval: --walk-noise %s: expected a number 0..10\n", v);
+        return 2;
+      }
     } else if (a == "--trace") {
       so.trace = stderr;
     } else if (a == "--shadows") {

@@ -44,8 +44,9 @@ bool simHasLeggedMode(std::string* why) {
 
 std::string simWorldName(const SimEvalOptions& o) {
   char b[200];
-  std::snprintf(b, sizeof b, "MuJoCo simulator, %s mode, closed loop Vision -> Cognition (Pilot) -> Locomotion%s",
-                o.legged ? "legged" : "kinematic", o.shadows ? ", shadows" : ", no shadows");
+  std::snprintf(b, sizeof b, "MuJoCo simulator, %s mode, closed loop Vision -> Cognition (Pilot) -> Locomotion%s%s",
+                o.legged ? "legged" : "kinematic", o.shadows ? ", shadows" : ", no shadows",
+                o.walk_noise == 1.0 ? "" : (", walk noise x" + std::to_string(o.walk_noise).substr(0, 4)).c_str());
   return b;
 }
 
@@ -68,7 +69,7 @@ std::string trialScenarioJson(const eval::TrialSpec& spec, const SimEvalOptions&
     << ",\"head_deg\":[-20,0,0]},";
   j << "\"camera\":{\"noise_y\":" << p.camera_noise_y << ",\"noise_c\":" << p.camera_noise_c
     << ",\"vignetting\":" << p.vignetting << "},";
-  j << "\"odometry\":{\"noise_scale\":" << p.odometry_noise_scale << "},";
+  j << "\"odometry\":{\"noise_scale\":" << o.walk_noise * p.odometry_noise_scale << "},";
   j << "\"lighting\":{\"sun_azimuth_deg\":35,\"sun_elevation_deg\":63,\"sun\":" << p.sun << ",\"ambient\":" << p.ambient
     << ",\"shadows\":" << (o.shadows ? "true" : "false") << "}";
   // Time-scheduled faults (from the request's start); the nudge and the box's

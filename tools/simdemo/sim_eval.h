@@ -27,6 +27,7 @@ struct SimEvalOptions {
   bool shadows = false;       // the sun casts shadows (about twice the render cost)
   double supersample = 1.25;  // render resolution relative to 208x160
   bool legged = false;        // the simulator's legged mode (when it exists)
+  double walk_noise = 1.0;    // multiplies each trial's walk-error scale (0: odometry exact; for diagnosis)
   bool render = true;         // false: no camera frames (Vision sees nothing; for tests of the harness)
   std::string log_path;       // empty: no log; else the trial's log (for `hakobu replay`)
   int log_frames_every = 3;   // camera frames kept in the log
