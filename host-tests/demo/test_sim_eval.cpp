@@ -12,6 +12,9 @@
 #include "tools/eval/eval.h"
 #include "tools/simdemo/sim_eval.h"
 
+// Mesa's own allocations outlive OSMesa contexts (sanitizer builds).
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa\n"; }
+
 namespace {
 
 using namespace hakobu;
