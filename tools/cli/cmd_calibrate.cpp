@@ -128,29 +128,18 @@ bool readLabelled(const char* frame, const char* labels, const vision::ColorTabl
 
 static int runCalibrate(int argc, char** argv) {
   if (cli::wantsHelp(argc, argv)) return usage(stdout);
-  const char *col = nullptr, *out_tm = nullptr, *out_col = nullptr;
+  const char *col = nullptr, *out_tm = nullptr, *out_col = nullptr, *holdout_text = nullptr, *fill_text = nullptr;
   std::vector<const char*> frames, labels, samples;
-  int holdout = 5, fill = 2;
-  for (int i = 1; i < argc; ++i) {
-    const char* a = argv[i];
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "hakobu calibrate: %s needs a value\n", a);
-      return usage(stderr);
-    }
-    const char* v = argv[++i];
-    if (!std::strcmp(a, "--col")) col = v;
-    else if (!std::strcmp(a, "--out-tm")) out_tm = v;
-    else if (!std::strcmp(a, "--out-col")) out_col = v;
-    else if (!std::strcmp(a, "--frame")) frames.push_back(v);
-    else if (!std::strcmp(a, "--labels")) labels.push_back(v);
-    else if (!std::strcmp(a, "--samples")) samples.push_back(v);
-    else if (!std::strcmp(a, "--holdout")) holdout = std::atoi(v);
-    else if (!std::strcmp(a, "--fill")) fill = std::atoi(v);
-    else {
-      std::fprintf(stderr, "hakobu calibrate: unknown argument '%s'\n", a);
-      return usage(stderr);
-    }
-  }
+  const cli::Option opts[] = {
+      {"--col", &col, nullptr},           {"--out-tm", &out_tm, nullptr},
+      {"--out-col", &out_col, nullptr},   {"--frame", nullptr, nullptr, &frames},
+      {"--labels", nullptr, nullptr, &labels}, {"--samples", nullptr, nullptr, &samples},
+      {"--holdout", &holdout_text, nullptr}, {"--fill", &fill_text, nullptr},
+  };
+  if (!cli::parseOptions("calibrate", argc, argv, opts)) return usage(stderr);
+  long long holdout = 5, fill = 2;
+  if (holdout_text && !cli::parseInteger("calibrate", "--holdout", holdout_text, 0, 1000000, &holdout)) return 2;
+  if (fill_text && !cli::parseInteger("calibrate", "--fill", fill_text, 0, 16, &fill)) return 2;
   if (!col || !out_tm) {
     std::fprintf(stderr, "hakobu calibrate: need --col and --out-tm\n");
     return usage(stderr);
@@ -164,8 +153,8 @@ static int runCalibrate(int argc, char** argv) {
     std::fprintf(stderr, "hakobu calibrate: no examples: give --frame/--labels pairs or --samples\n");
     return 2;
   }
-  if (holdout < 0 || holdout == 1 || fill < 0 || fill > 16) {
-    std::fprintf(stderr, "hakobu calibrate: --holdout must be 0 or at least 2, --fill 0-16\n");
+  if (holdout == 1) {
+    std::fprintf(stderr, "hakobu calibrate: --holdout must be 0 (none) or at least 2, not 1 (nothing to learn from)\n");
     return 2;
   }
   auto table = std::make_unique<vision::ColorTable>();

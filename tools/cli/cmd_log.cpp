@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <vector>
 
 #include "firmware/log/records.h"
 #include "firmware/log/summary.h"
@@ -130,34 +131,21 @@ int runInfo(int argc, char** argv) {
     return 0;
   }
   bool strict = false;
-  std::size_t max_errors = 20;
-  const char* path = nullptr;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--strict") == 0) {
-      strict = true;
-    } else if (std::strcmp(argv[i], "--errors") == 0) {
-      char* end = nullptr;
-      long n = i + 1 < argc ? std::strtol(argv[i + 1], &end, 10) : -1;
-      if (i + 1 >= argc || *end != '\0' || n < 0) {
-        std::fprintf(stderr, "hakobu log info: --errors needs a count, not '%s'\n", i + 1 < argc ? argv[i + 1] : "");
-        return 2;
-      }
-      max_errors = static_cast<std::size_t>(n);
-      ++i;
-    } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-      std::fprintf(stderr, "hakobu log info: unknown option '%s'\n", argv[i]);
-      return 2;
-    } else if (path) {
-      std::fprintf(stderr, "hakobu log info: one FILE only ('%s' and '%s')\n", path, argv[i]);
-      return 2;
-    } else {
-      path = argv[i];
-    }
+  const char* errors_text = nullptr;
+  std::vector<const char*> files;
+  const cli::Option opts[] = {{"--strict", nullptr, &strict}, {"--errors", &errors_text, nullptr}};
+  if (!cli::parseOptions("log info", argc, argv, opts, &files)) return 2;
+  long long max_errors = 20;
+  if (errors_text && !cli::parseInteger("log info", "--errors", errors_text, 0, 1000000000, &max_errors)) return 2;
+  if (files.size() > 1) {
+    std::fprintf(stderr, "hakobu log info: one FILE only ('%s' and '%s')\n", files[0], files[1]);
+    return 2;
   }
-  if (!path) {
+  if (files.empty()) {
     infoUsage(stderr);
     return 2;
   }
+  const char* path = files[0];
   MappedFile f(path);
   if (f.error()) {
     std::fprintf(stderr, "hakobu log info: cannot read '%s': %s\n", path, std::strerror(f.error()));
@@ -165,7 +153,7 @@ int runInfo(int argc, char** argv) {
   }
   auto s = std::make_unique<log::LogSummary>();
   log::summarize(f.data(), f.size(), s.get());
-  printInfo(path, *s, f.size(), max_errors);
+  printInfo(path, *s, f.size(), static_cast<std::size_t>(max_errors));
   return strict && s->errors ? 1 : 0;
 }
 

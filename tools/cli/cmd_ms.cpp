@@ -111,23 +111,31 @@ int checkTarget(const std::string& target, CheckOptions opt, unsigned* warnings)
   return static_cast<int>(printDiags(d, warnings));
 }
 
+// Parses `hakobu ms SUB ...` (argv[1] is SUB) against opts; false after
+// the error (named by the parser) and a pointer to --help.
+bool parseSub(const char* command, int argc, char** argv, const hakobu::cli::Option* opts, std::size_t n,
+              std::vector<const char*>* positional) {
+  if (hakobu::cli::parseOptions(command, argc - 1, argv + 1, opts, n, positional)) return true;
+  std::fprintf(stderr, "(see hakobu ms --help)\n");
+  return false;
+}
+
 int runCheck(int argc, char** argv) {
   CheckOptions opt;
   std::string target;
-  bool stubs_given = false;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--stubs" && i + 1 < argc) {
-      if (!stubs_given) opt.stub_files.clear();
-      stubs_given = true;
-      opt.stub_files.push_back(argv[++i]);
-    } else if (a == "--capacity" && i + 1 < argc) {
-      opt.capacity_bytes = std::strtoull(argv[++i], nullptr, 10) << 20;
-    } else if (a[0] == '-' || !target.empty()) {
-      return usageError("check: unexpected '" + a + "'");
-    } else {
-      target = a;
-    }
+  std::vector<const char*> stubs, targets;
+  const char* capacity = nullptr;
+  const hakobu::cli::Option opts[] = {{"--stubs", nullptr, nullptr, &stubs}, {"--capacity", &capacity, nullptr}};
+  if (!parseSub("ms check", argc, argv, opts, 2, &targets)) return 2;
+  if (targets.size() > 1) return usageError("check: one tree or image only ('" + std::string(targets[0]) + "' and '" +
+                                            targets[1] + "')");
+  if (!targets.empty()) target = targets[0];
+  const bool stubs_given = !stubs.empty();
+  if (stubs_given) opt.stub_files.assign(stubs.begin(), stubs.end());
+  if (capacity) {
+    long long mb = 0;
+    if (!hakobu::cli::parseInteger("ms check", "--capacity", capacity, 1, 1 << 20, &mb)) return 2;
+    opt.capacity_bytes = static_cast<std::uint64_t>(mb) << 20;
   }
   if (target.empty()) return usageError("check: which tree or image?");
   if (!stubs_given) opt.stub_files = defaultStubFiles(HAKOBU_SOURCE_DIR);
@@ -144,16 +152,15 @@ int runFlash(int argc, char** argv) {
   FlashOptions opt;
   bool recover_only = false;
   CheckOptions copt;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--stubs" && i + 1 < argc) copt.stub_files.push_back(argv[++i]);
-    else if (a == "--to" && i + 1 < argc) to = argv[++i];
-    else if (a == "--from" && i + 1 < argc) from = argv[++i];
-    else if (a == "--system") opt.replace_system = true;
-    else if (a == "--force") opt.force = true;
-    else if (a == "--recover") recover_only = true;
-    else return usageError("flash: unexpected '" + a + "'");
-  }
+  std::vector<const char*> stubs;
+  const char *to_c = nullptr, *from_c = nullptr;
+  const hakobu::cli::Option opts[] = {{"--stubs", nullptr, nullptr, &stubs}, {"--to", &to_c, nullptr},
+                                      {"--from", &from_c, nullptr},           {"--system", nullptr, &opt.replace_system},
+                                      {"--force", nullptr, &opt.force},       {"--recover", nullptr, &recover_only}};
+  if (!parseSub("ms flash", argc, argv, opts, 6, nullptr)) return 2;
+  copt.stub_files.assign(stubs.begin(), stubs.end());
+  if (to_c) to = to_c;
+  if (from_c) from = from_c;
   if (to.empty()) return usageError("flash: --to MOUNTPOINT|IMAGE is required");
   std::string err;
   auto stick = openStick(to, &err);
@@ -203,11 +210,17 @@ int runFlash(int argc, char** argv) {
 int runImage(int argc, char** argv) {
   std::string file;
   std::uint64_t mb = kStickBytes >> 20;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--size" && i + 1 < argc) mb = std::strtoull(argv[++i], nullptr, 10);
-    else if (a[0] == '-' || !file.empty()) return usageError("image: unexpected '" + a + "'");
-    else file = a;
+  const char* size = nullptr;
+  std::vector<const char*> files;
+  const hakobu::cli::Option opts[] = {{"--size", &size, nullptr}};
+  if (!parseSub("ms image", argc, argv, opts, 1, &files)) return 2;
+  if (files.size() > 1)
+    return usageError("image: one file only ('" + std::string(files[0]) + "' and '" + files[1] + "')");
+  if (!files.empty()) file = files[0];
+  if (size) {
+    long long v = 0;
+    if (!hakobu::cli::parseInteger("ms image", "--size", size, 1, 1 << 20, &v)) return 2;
+    mb = static_cast<std::uint64_t>(v);
   }
   if (file.empty()) return usageError("image: which file?");
   std::error_code ec;
@@ -225,13 +238,17 @@ int runImage(int argc, char** argv) {
 int runWlan(int argc, char** argv) {
   std::string out, from;
   std::vector<std::pair<std::string, std::string>> pairs;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) out = argv[++i];
-    else if (a == "--from" && i + 1 < argc) from = argv[++i];
-    else if (a.find('=') != std::string::npos && a[0] != '-')
-      pairs.emplace_back(a.substr(0, a.find('=')), a.substr(a.find('=') + 1));
-    else return usageError("wlan: unexpected '" + a + "'");
+  const char *out_c = nullptr, *from_c = nullptr;
+  std::vector<const char*> settings;
+  const hakobu::cli::Option opts[] = {{"--out", &out_c, nullptr}, {"--from", &from_c, nullptr}};
+  if (!parseSub("ms wlan", argc, argv, opts, 2, &settings)) return 2;
+  if (out_c) out = out_c;
+  if (from_c) from = from_c;
+  for (const char* kv : settings) {
+    const std::string a = kv;
+    if (a.find('=') == std::string::npos || a[0] == '=')
+      return usageError("wlan: '" + a + "' is not a setting (KEY=VALUE)");
+    pairs.emplace_back(a.substr(0, a.find('=')), a.substr(a.find('=') + 1));
   }
   if (out.empty()) return usageError("wlan: --out FILE is required");
   WlanSettings s;

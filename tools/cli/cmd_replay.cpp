@@ -38,30 +38,24 @@ static int runReplay(int argc, char** argv) {
   std::string input, frames_out;
   bool json = false, truth = false;
   replay::ReplayOptions o;
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "hakobu replay: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--json") json = true;
-    else if (a == "--truth") truth = true;
-    else if (a == "--frames-out") frames_out = value();
-    else if (a == "--target-spec") o.target_spec_path = value();
-    else if (a == "--tm") o.tm_path = value();
-    else if (a == "--col") o.col_path = value();
-    else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "hakobu replay: unknown argument '%s' (try --help)\n", a.c_str());
-      return 2;
-    } else if (input.empty()) input = a;
-    else {
-      std::fprintf(stderr, "hakobu replay: one LOG or DIR only ('%s')\n", a.c_str());
-      return 2;
-    }
+  const char *frames_out_c = nullptr, *spec = nullptr, *tm = nullptr, *col = nullptr;
+  std::vector<const char*> inputs;
+  const cli::Option opts[] = {{"--json", nullptr, &json},           {"--truth", nullptr, &truth},
+                              {"--frames-out", &frames_out_c, nullptr}, {"--target-spec", &spec, nullptr},
+                              {"--tm", &tm, nullptr},               {"--col", &col, nullptr}};
+  if (!cli::parseOptions("replay", argc, argv, opts, &inputs)) {
+    std::fprintf(stderr, "(try hakobu replay --help)\n");
+    return 2;
   }
+  if (inputs.size() > 1) {
+    std::fprintf(stderr, "hakobu replay: one LOG or DIR only ('%s' and '%s')\n", inputs[0], inputs[1]);
+    return 2;
+  }
+  if (!inputs.empty()) input = inputs[0];
+  if (frames_out_c) frames_out = frames_out_c;
+  if (spec) o.target_spec_path = spec;
+  if (tm) o.tm_path = tm;
+  if (col) o.col_path = col;
   if (input.empty()) {
     std::fprintf(stderr, "hakobu replay: need a LOG or DIR (try --help)\n");
     return 2;

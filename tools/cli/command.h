@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 namespace hakobu::cli {
 
@@ -28,21 +29,33 @@ bool registerCommand(Command* c);
 // True when argv holds -h or --help.
 bool wantsHelp(int argc, char** argv);
 
-// One command-line option: "--name VALUE" (value set) or a "--name" flag
-// (flag set).
+// One command-line option: "--name VALUE" (value set), a "--name" flag
+// (flag set), or a repeatable "--name VALUE" (list set: every value is
+// appended, in order).
 struct Option {
   const char* name;
   const char** value;
   bool* flag;
+  std::vector<const char*>* list = nullptr;
 };
 
 // Parses argv[1..] against opts.  An unknown argument or an option missing
 // its value is reported on stderr as "hakobu COMMAND: ..." and gives false.
-bool parseOptions(const char* command, int argc, char** argv, const Option* opts, std::size_t n);
+// With `positional`, arguments that are not options ("-" included) are
+// collected there instead of refused.
+bool parseOptions(const char* command, int argc, char** argv, const Option* opts, std::size_t n,
+                  std::vector<const char*>* positional = nullptr);
 template <std::size_t N>
-bool parseOptions(const char* command, int argc, char** argv, const Option (&opts)[N]) {
-  return parseOptions(command, argc, argv, opts, N);
+bool parseOptions(const char* command, int argc, char** argv, const Option (&opts)[N],
+                  std::vector<const char*>* positional = nullptr) {
+  return parseOptions(command, argc, argv, opts, N, positional);
 }
+
+// A whole decimal number in [lo, hi] given to `option`; otherwise "hakobu
+// COMMAND: OPTION needs a whole number from LO to HI, not 'TEXT'" on stderr
+// and false.
+bool parseInteger(const char* command, const char* option, const char* text, long long lo, long long hi,
+                  long long* out);
 
 }  // namespace hakobu::cli
 

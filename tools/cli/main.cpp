@@ -1,5 +1,7 @@
 // hakobu: the host command.  `hakobu COMMAND [ARGS]`, like git.
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "tools/cli/command.h"
@@ -23,24 +25,47 @@ bool wantsHelp(int argc, char** argv) {
   return false;
 }
 
-bool parseOptions(const char* command, int argc, char** argv, const Option* opts, std::size_t n) {
+bool parseOptions(const char* command, int argc, char** argv, const Option* opts, std::size_t n,
+                  std::vector<const char*>* positional) {
   for (int i = 1; i < argc; ++i) {
     const Option* o = nullptr;
     for (std::size_t k = 0; k < n && !o; ++k)
       if (std::strcmp(argv[i], opts[k].name) == 0) o = &opts[k];
+    if (!o && positional && (argv[i][0] != '-' || argv[i][1] == '\0')) {
+      positional->push_back(argv[i]);
+      continue;
+    }
     if (!o) {
-      std::fprintf(stderr, "hakobu %s: unknown argument '%s'\n", command, argv[i]);
+      std::fprintf(stderr, "hakobu %s: unknown %s '%s'\n", command, argv[i][0] == '-' ? "option" : "argument",
+                   argv[i]);
       return false;
     }
     if (o->flag) {
       *o->flag = true;
     } else if (i + 1 < argc) {
-      *o->value = argv[++i];
+      if (o->list)
+        o->list->push_back(argv[++i]);
+      else
+        *o->value = argv[++i];
     } else {
       std::fprintf(stderr, "hakobu %s: %s needs a value\n", command, argv[i]);
       return false;
     }
   }
+  return true;
+}
+
+bool parseInteger(const char* command, const char* option, const char* text, long long lo, long long hi,
+                  long long* out) {
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(text, &end, 10);
+  if (*text == '\0' || *end != '\0' || errno != 0 || v < lo || v > hi) {
+    std::fprintf(stderr, "hakobu %s: %s needs a whole number from %lld to %lld, not '%s'\n", command, option, lo,
+                 hi, text);
+    return false;
+  }
+  *out = v;
   return true;
 }
 
