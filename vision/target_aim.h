@@ -1,6 +1,8 @@
 // The view planner's head aimer over the ERS-7's head kinematics
 // (control/head_kinematics.h): egocentric point -> body frame (body height,
-// pitch and roll) -> head angles within the joint limits.
+// pitch and roll) -> head angles within the joint limits, the neck tilted as
+// the head motion tilts it for a look-at (control/head_motion.h, -0.35 rad)
+// so that the nod keeps range to look down at near points.
 #pragma once
 
 #include "vision/target_view.h"

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "control/head_kinematics.h"
+#include "control/head_motion.h"
 #include "vision/target_infer.h"
 
 namespace hakobu::cognition {
@@ -126,8 +128,12 @@ void CognitionObject::drainPilot() {
   }
   msg::HeadCommand h;
   while (pilot_->popHead(&h)) {
-    if (!head_.send(h)) ++counters_.send_failures;
-    else ++counters_.head_commands;
+    if (!head_.send(h)) {
+      ++counters_.send_failures;
+    } else {
+      ++counters_.head_commands;
+      expectHead(h);
+    }
   }
   msg::PilotEvent e;
   while (pilot_->popEvent(&e)) {
@@ -147,6 +153,42 @@ void CognitionObject::onLines(const msg::LineSet& m) {
   }
   const bool walking = have_legs_ && change > kStillLegsUrad;
   have_legs_ = true;
+  // The head at exposure: the measured angles the LineSet carries (never the
+  // commanded ones), and how fast they changed since the previous LineSet.
+  std::int32_t head_change = 0;
+  for (std::size_t j = 0; j < ers7::kNumHeadJoints; ++j) {
+    const std::int32_t d = m.head_urad[j] - head_urad_[j];
+    head_change = d > head_change ? d : (-d > head_change ? -d : head_change);
+  }
+  const bool have_prev_head = have_head_ && m.timestamp_us > head_t_us_;
+  const std::uint64_t prev_head_t = head_t_us_;
+  if (have_prev_head) {
+    const float dt_s = static_cast<float>(m.timestamp_us - head_t_us_) * 1e-6f;
+    head_settled_ = static_cast<float>(head_change) * 1e-6f <= gating_.settled_head_rad_s * dt_s;
+  } else {
+    head_settled_ = !have_head_ || head_change == 0;
+  }
+  for (std::size_t j = 0; j < ers7::kNumHeadJoints; ++j) head_urad_[j] = m.head_urad[j];
+  head_t_us_ = m.timestamp_us;
+  have_head_ = true;
+  // After a head command, the head's pose is known again only once the
+  // measured angles have reached the commanded ones, settled.
+  bool head_known = head_settled_;
+  if (head_expected_) {
+    ++expected_frames_;
+    float err = 0;
+    for (std::size_t j = 0; j < ers7::kNumHeadJoints; ++j) {
+      err = std::fmax(err, std::fabs(static_cast<float>(head_urad_[j]) * 1e-6f - expected_head_[j]));
+    }
+    // Still for a while after the command: the head stopped somewhere else
+    // (clipped, replaced, or in a replay that does not follow commands).
+    const std::uint64_t dt = have_prev_head ? m.timestamp_us - prev_head_t : 0;
+    expected_still_us_ = head_settled_ ? expected_still_us_ + dt : 0;
+    if (err <= gating_.arrive_rad && head_settled_) head_expected_ = false;
+    else if (expected_still_us_ >= gating_.still_us) head_expected_ = false;
+    else if (expected_frames_ >= gating_.timeout_frames) head_expected_ = false;   // speed alone from here
+    else head_known = false;
+  }
   vision::PlaneView v;
   if (!projector_ || !have_target_) {
     ++counters_.unprojected;
@@ -154,9 +196,12 @@ void CognitionObject::onLines(const msg::LineSet& m) {
     projector_->project(m, roles_, spec_.height_mm, &v);
   }
   if (walking) ++counters_.walking;
-  merging_ = !walking;
+  head_settled_ = head_known;
+  merging_ = head_known && (!walking || gating_.walking_sigma_scale > 0);
+  sigma_scale_ = walking ? gating_.walking_sigma_scale : 1.0f;
   processView(v, m.frame_number, m.timestamp_us);
   merging_ = true;
+  sigma_scale_ = 1;
 }
 
 void CognitionObject::processView(const vision::PlaneView& v, std::uint32_t frame, std::uint64_t t_us) {
@@ -164,8 +209,19 @@ void CognitionObject::processView(const vision::PlaneView& v, std::uint32_t fram
   if (view_.present) {
     ++counters_.views;
     if (odo_count_ == 0) ++counters_.no_odometry;
+    if (!head_settled_) ++counters_.unsettled_head;
     const std::uint32_t rebuilds = tracker_.rebuilds();
-    if (merging_) tracker_.merge(view_, poseAt(t_us));
+    if (merging_) {
+      vision::TargetEstimate weighted = view_;
+      if (sigma_scale_ != 1.0f) {
+        for (vision::Feature& f : weighted.points) f.sigma_mm *= sigma_scale_;
+      }
+      const vision::MergeResult r = tracker_.merge(weighted, poseAt(t_us));
+      if (r != vision::MergeResult::kEmpty && r != vision::MergeResult::kRejectedOutlier &&
+          r != vision::MergeResult::kRejectedFlip) {
+        ++counters_.merged;
+      }
+    }
     if (tracker_.rebuilds() != rebuilds) planner_.reset();   // a fresh model: every point may be seen again
   }
   // After the robot has moved, points that were out of sight may not be.
@@ -195,9 +251,31 @@ void CognitionObject::processView(const vision::PlaneView& v, std::uint32_t fram
 
 void CognitionObject::planHead() {
   const control::Pose2D robot = poseAt(~std::uint64_t{0});
-  if (looking_ && ++frames_on_look_ < look_frames_) return;   // let the head get there and look
   if (looking_) {
+    // The look is done when the measured head has held the look's angles
+    // for look_frames_ LineSets (or, without measured angles, after that
+    // many views), or at once when the point it was for became valid.
+    ++frames_on_look_;
+    bool done = false;
+    if (have_head_) {
+      const float want[ers7::kNumHeadJoints] = {plan_.head.tilt_rad, plan_.head.pan_rad, plan_.head.nod_rad};
+      float err = 0;
+      for (std::size_t j = 0; j < ers7::kNumHeadJoints; ++j) {
+        err = std::fmax(err, std::fabs(static_cast<float>(head_urad_[j]) * 1e-6f - want[j]));
+      }
+      if (err <= gating_.arrive_rad && head_settled_) ++settled_on_look_;
+      done = settled_on_look_ >= look_frames_ ||
+             (settled_on_look_ > 0 && tracker_.model().points[plan_.point].valid);
+      if (!done && frames_on_look_ >= gating_.timeout_frames) {
+        done = true;
+        ++counters_.look_timeouts;
+      }
+    } else {
+      done = frames_on_look_ >= look_frames_;
+    }
+    if (!done) return;
     planner_.looked(plan_.point, tracker_.model().points[plan_.point].valid);
+    ++counters_.looks;
     looking_ = false;
   }
   plan_ = planner_.plan(tracker_.model(), robot, *aimer_);
@@ -208,10 +286,39 @@ void CognitionObject::planHead() {
   h.tilt_rad = plan_.head.tilt_rad;
   h.pan_rad = plan_.head.pan_rad;
   h.nod_rad = plan_.head.nod_rad;
-  if (head_.send(h)) ++counters_.head_commands;
-  else ++counters_.send_failures;
+  if (head_.send(h)) {
+    ++counters_.head_commands;
+    expectHead(h);
+  } else {
+    ++counters_.send_failures;
+  }
   looking_ = true;
   frames_on_look_ = 0;
+  settled_on_look_ = 0;
+}
+
+void CognitionObject::expectHead(const msg::HeadCommand& h) {
+  control::HeadAngles a;
+  if (h.mode == msg::HeadCommand::kAngles) {
+    a.tilt = h.tilt_rad;
+    a.pan = h.pan_rad;
+    a.nod = h.nod_rad;
+    a = control::clampHead(a);
+  } else if (h.mode == msg::HeadCommand::kLookAtPoint) {
+    // What the head motion will do with it (control/head_motion.cpp).
+    a = control::lookAt(Eigen::Vector3d(h.point_mm[0], h.point_mm[1], h.point_mm[2]),
+                        control::HeadMotionParams{}.look_at_tilt_rad)
+            .angles;
+  } else {
+    head_expected_ = false;   // a scan: the speed alone says when views are usable
+    return;
+  }
+  expected_head_[0] = static_cast<float>(a.tilt);
+  expected_head_[1] = static_cast<float>(a.pan);
+  expected_head_[2] = static_cast<float>(a.nod);
+  head_expected_ = true;
+  expected_frames_ = 0;
+  expected_still_us_ = 0;
 }
 
 }  // namespace hakobu::cognition

@@ -57,9 +57,35 @@ struct CognitionCounters {
   std::uint32_t views = 0;          // LineSets that showed the box
   std::uint32_t unprojected = 0;    // LineSets dropped: no projector or roles yet
   std::uint32_t no_odometry = 0;    // views merged without any odometry (pose taken as origin)
-  std::uint32_t walking = 0;        // LineSets not merged: the legs were moving
+  std::uint32_t walking = 0;        // LineSets taken while the legs were moving
+  std::uint32_t merged = 0;         // views merged into the model
+  std::uint32_t unsettled_head = 0; // views not merged: the head was moving at exposure
   std::uint32_t head_commands = 0;  // HeadCommands sent
+  std::uint32_t looks = 0;          // planned looks ended (the head settled there, or timed out)
+  std::uint32_t look_timeouts = 0;  // looks ended because the head never settled at the angles
   std::uint32_t send_failures = 0;  // sends refused by an observer
+};
+
+// How the object treats the head and the legs at a view's exposure.
+struct ViewGating {
+  // A view is merged only when the head's measured angles (the LineSet's,
+  // interpolated from the sensor frames at exposure) moved slower than this
+  // since the previous LineSet: a moving head smears the projection.
+  float settled_head_rad_s = 1000.0f;
+  // A planned look counts as done after this many LineSets with the
+  // measured head within arrive_rad of the commanded angles and settled;
+  // after timeout_frames without, it ends anyway (a look that failed).
+  float arrive_rad = 0.03f;
+  int timeout_frames = 60;
+  // After a head command, views are merged again once the measured head
+  // reached the commanded angles, or has been still this long (it stopped
+  // elsewhere: clipped, replaced, a replay's recorded head).  Longer than
+  // the command's latency to the joints plus a sensor frame (~100 ms).
+  std::uint64_t still_us = 200000;
+  // Views taken while walking: merged with their point uncertainty
+  // multiplied by this (the body pose comes from odometry at exposure and
+  // the body's height and pitch from the moving legs); 0: not merged.
+  float walking_sigma_scale = 0;
 };
 
 class CognitionObject : public hal::Object {
@@ -76,19 +102,26 @@ class CognitionObject : public hal::Object {
   void setPilot(PilotSeam* p) { pilot_ = p; }
   // View planning on/off (on by default); the Pilot owns the head while busy.
   void setPlanning(bool on) { planning_ = on; }
-  // LineSets the head holds a planned look before it counts as done.
+  // LineSets the head holds a planned look (settled at its angles) before
+  // the look counts as done.
   void setLookFrames(int n) { look_frames_ = n; }
+  void setGating(const ViewGating& g) { gating_ = g; }
+  const ViewGating& gating() const { return gating_; }
 
   const vision::TargetTracker& tracker() const { return tracker_; }
   vision::TargetTracker& tracker() { return tracker_; }
   const vision::ViewPlan& lastPlan() const { return plan_; }
+  const vision::ViewPlanner& planner() const { return planner_; }
+  bool looking() const { return looking_; }   // a planned look is under way (plan_.point)
   const vision::TargetEstimate& lastView() const { return view_; }
   const CognitionCounters& counters() const { return counters_; }
 
   // The plane-level entry (what onLines does after projection): one view at
-  // exposure time t_us.  onLines merges only views taken standing still
+  // exposure time t_us.  onLines merges only views taken with the head
+  // settled (ViewGating) and, unless walking_sigma_scale > 0, standing still
   // (legs unchanged since the previous LineSet); the others are inferred
-  // (lastView) but not merged.
+  // (lastView) but not merged.  Called directly (no LineSet), the view is
+  // merged and a look ends after look_frames views.
   void processView(const vision::PlaneView& v, std::uint32_t frame, std::uint64_t t_us);
 
  private:
@@ -98,6 +131,9 @@ class CognitionObject : public hal::Object {
   void onRequest(const msg::PilotRequest& m);
   void drainPilot();
   void planHead();
+  // A HeadCommand went out (planner's or Pilot's): until the measured head
+  // has reached its angles, views are not merged.
+  void expectHead(const msg::HeadCommand& h);
   control::Pose2D poseAt(std::uint64_t t_us) const;
 
   // Ports, in stub.cfg order: subjects, then observers.
@@ -126,9 +162,26 @@ class CognitionObject : public hal::Object {
   vision::ViewPlan plan_;
   vision::TargetEstimate view_;
   bool planning_ = true;
-  int look_frames_ = 6;
-  int frames_on_look_ = 0;
+  ViewGating gating_;
+  int look_frames_ = 3;
+  int frames_on_look_ = 0;    // LineSets since the look was commanded
+  int settled_on_look_ = 0;   // of them, with the head settled at the look's angles
   bool looking_ = false;
+  // The head at the latest LineSet's exposure (measured), and whether it
+  // was settled (slower than gating_.settled_head_rad_s).
+  bool have_head_ = false, head_settled_ = true;
+  std::int32_t head_urad_[ers7::kNumHeadJoints] = {};
+  std::uint64_t head_t_us_ = 0;
+  float sigma_scale_ = 1;     // this view's point uncertainties are scaled by it
+  // After a head command: the angles the head is going to, until the
+  // measured head gets there (or timeout_frames LineSets pass).  The
+  // LineSet's angles may be the latest sensor sample's, up to ~40 ms old, so
+  // a view just after a command can show the old angles while the camera
+  // already moves: such views are not merged.
+  bool head_expected_ = false;
+  float expected_head_[ers7::kNumHeadJoints] = {};
+  int expected_frames_ = 0;
+  std::uint64_t expected_still_us_ = 0;   // exposure time the head has been still since
   std::uint32_t head_seq_ = 0;
   static constexpr float kReplanDistanceMm = 50;   // walked before hidden points are tried again
   float planned_at_distance_mm_ = 0;
@@ -137,7 +190,7 @@ class CognitionObject : public hal::Object {
   static constexpr std::int32_t kStillLegsUrad = 20000;
   std::int32_t last_legs_urad_[ers7::kNumLegs * ers7::kJointsPerLeg] = {};
   bool have_legs_ = false;
-  bool merging_ = true;   // this view may be merged (the robot stands still)
+  bool merging_ = true;   // this view may be merged (head settled; standing, or walking merges on)
   static constexpr int kOdoHistory = 16;   // ~0.5 s of odometry at 32 ms
   msg::Odometry odo_[kOdoHistory] = {};
   int odo_count_ = 0, odo_next_ = 0;
