@@ -131,7 +131,7 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   if (req_.max_walk_mm == 0.0f) req_.max_walk_mm = kDefaultMaxWalkMm;
   active_ = true;
   start_us_ = now_us;
-  cycles_ = reacquire_attempts_ = strokes_ = stuck_ = approaches_ = 0;
+  cycles_ = reacquire_attempts_ = strokes_ = stuck_ = approaches_ = retreats_ = 0;
   have_start_ = false;
   have_anchor_ = false;
   contact_travel_mm_ = 0.0;
@@ -234,7 +234,12 @@ void Pilot::pushEvent(const msg::PilotEvent& e) {
 Pose Pilot::robotPose() const { return Pose(odom_.x_mm, odom_.y_mm, odom_.theta_rad); }
 
 bool Pilot::modelFresh() const {
-  return have_model_ && model_.present && model_.resolved && model_.timestamp_us >= views_after_us_;
+  // Cognition publishes its model with every camera frame, also when the
+  // frame added no view (the box out of sight, views rejected): a model is
+  // fresh only when views were merged since the walk ended (the count
+  // changed, or the model was rebuilt).  views == 0: a source without counts.
+  const bool new_views = model_.views == 0 || !have_views_mark_ || model_.views != views_mark_;
+  return have_model_ && model_.present && model_.resolved && model_.timestamp_us >= views_after_us_ && new_views;
 }
 
 bool Pilot::modelComplete() const {
@@ -298,6 +303,10 @@ void Pilot::headScan() {
 }
 
 void Pilot::enterModel(std::uint64_t now, std::uint64_t views_after_us) {
+  // After a walk, the views counted so far are from before it.
+  have_views_mark_ = have_model_ && views_after_us > now;
+  views_mark_ = have_model_ ? model_.views : 0;
+  avg_last_views_ = views_mark_;
   avg_n_ = 0;
   avg_x_ = avg_y_ = avg_c_ = avg_s_ = 0.0;
   state_ = State::kModel;
@@ -363,8 +372,10 @@ void Pilot::tick(std::uint64_t now) {
     }
     case State::kModel:
       if (modelFresh() && modelComplete()) {
-        if (model_.timestamp_us != avg_last_us_) {   // a new view: average it in
+        if (model_.timestamp_us != avg_last_us_ && (model_.views == 0 || model_.views != avg_last_views_)) {
+          // a new view: average it in
           avg_last_us_ = model_.timestamp_us;
+          avg_last_views_ = model_.views;
           ++avg_n_;
           avg_x_ += model_.x_mm;
           avg_y_ += model_.y_mm;
@@ -378,6 +389,15 @@ void Pilot::tick(std::uint64_t now) {
         return;
       }
       if (now - state_since_us_ > tune_.model_timeout_us) {
+        // Pushing, with the chest near the box: the camera sees too little
+        // of it.  Step back to the modelling range before scanning.
+        if (phase_ == Phase::kPush && have_box_ && have_odom_ && tooCloseToJudge() && retreats_ < 3) {
+          ++retreats_;
+          const Pose r = robotPose();
+          const double back = tune_.model_range_mm - std::hypot(box_.pose.x - r.x, box_.pose.y - r.y);
+          stepBack(clampd(back, 60.0, tune_.max_retreat_mm), now);
+          return;
+        }
         if (req_.reacquire == msg::PilotRequest::kNone || reacquire_attempts_ >= req_.max_retries) {
           const bool incomplete = modelFresh() && !modelComplete();
           finish(msg::PilotEvent::kFailure,
@@ -436,6 +456,18 @@ void Pilot::decide(std::uint64_t now) {
   }
   avg_n_ = 0;
   avg_x_ = avg_y_ = avg_c_ = avg_s_ = 0.0;
+  // After a stroke, with the chest still at the box: a close-range model
+  // that does not fit the box as it was (size) or what the push can have
+  // done to it (position, heading) is not believed.  Step back to the
+  // modelling range and model again; the stroke is measured from there.
+  if (stroke_.valid && !stroke_.retreated && have_odom_ && closeModelSuspect()) {
+    stroke_.retreated = true;
+    const Pose r = robotPose();
+    const double back = tune_.model_range_mm - std::hypot(box_.pose.x - r.x, box_.pose.y - r.y);
+    box_ = stroke_.box_before;
+    stepBack(clampd(back, 60.0, tune_.max_retreat_mm), now);
+    return;
+  }
   // TargetModel: length along the box's own y (the length-wise lines), width along its x.
   box_.size_x_mm = model_.width_mm;
   box_.size_y_mm = model_.length_mm;
@@ -456,7 +488,7 @@ void Pilot::decide(std::uint64_t now) {
     Pose corrected(box_.pose.x + (odo_scale_ - 1.0) * (r.x - stroke_.robot_start.x),
                    box_.pose.y + (odo_scale_ - 1.0) * (r.y - stroke_.robot_start.y),
                    box_.pose.theta + (turn_scale_ - 1.0) * angleDiff(r.theta, stroke_.robot_start.theta) +
-                       drift_rad_per_mm_ * std::hypot(r.x - stroke_.robot_start.x, r.y - stroke_.robot_start.y));
+                       drift_rad_per_mm_ * std::max(0.0, static_cast<double>(odom_.distance_mm) - stroke_.odo_start_mm));
     box_world_ = world_from_odom_ * corrected;
     world_from_odom_ = box_world_ * box_.pose.inverse();
   } else if (modelJumped()) {
@@ -487,23 +519,31 @@ void Pilot::decide(std::uint64_t now) {
       const double t_true = angleDiff(rb.theta, rel_robot_.theta);
       const double t_odo = angleDiff(odom_.theta_rad, rel_odo_.theta);
       const double e = t_true - t_odo;
+      // The drift grows with the path walked, not the net displacement (a
+      // step forward and back drifts twice).
+      const double walked = std::max(0.0, static_cast<double>(odom_.distance_mm) - rel_dist_);
       h_aa_ += t_odo * t_odo;
-      h_ad_ += t_odo * d_odo;
-      h_dd_ += d_odo * d_odo;
+      h_ad_ += t_odo * walked;
+      h_dd_ += walked * walked;
       h_ae_ += t_odo * e;
-      h_de_ += d_odo * e;
+      h_de_ += walked * e;
       ++h_n_;
       if (sxx_ > 400.0 * 400.0) odo_scale_ = clampd(sxy_ / sxx_, 0.8, 1.25);
       const double det = h_aa_ * h_dd_ - h_ad_ * h_ad_;
       if (h_n_ >= 4 && h_aa_ > 1.0 && h_dd_ > 600.0 * 600.0 && det > 0.05 * h_aa_ * h_dd_) {
         turn_scale_ = 1.0 + clampd((h_ae_ * h_dd_ - h_de_ * h_ad_) / det, -0.2, 0.2);
         drift_rad_per_mm_ = clampd((h_de_ * h_aa_ - h_ae_ * h_ad_) / det, -0.0005, 0.0005);
+      } else if (h_n_ >= 3 && h_dd_ > 500.0 * 500.0) {
+        // Too little turning seen to tell the two apart: the drift alone,
+        // with the turn scale as it stands.
+        drift_rad_per_mm_ = clampd((h_de_ - (turn_scale_ - 1.0) * h_ad_) / h_dd_, -0.0005, 0.0005);
       }
     }
     world_from_odom_ = box_world_ * box_.pose.inverse();
   }
   rel_robot_ = box_.pose.inverse() * robotPose();
   rel_odo_ = robotPose();
+  rel_dist_ = odom_.distance_mm;
   have_rel_ = true;
   if (!have_odom_) {   // no pose yet: wait for one
     enterModel(now, now);
@@ -581,6 +621,58 @@ void Pilot::observeStroke() {
   else if (travel >= 40.0) stuck_ = 0;
 }
 
+bool Pilot::closeModelSuspect() const {
+  // A stroke that pushed ends with the chest at the face, whatever the
+  // model (itself perhaps displaced) says; one that did not, only when near.
+  const Pose r = robotPose();
+  const double travel = std::max(0.0, stroke_.forward_mm - stroke_.gap_mm);
+  if (travel < 5.0 && std::hypot(box_.pose.x - r.x, box_.pose.y - r.y) >= tune_.model_range_mm - 90.0) return false;
+  const Box& b0 = stroke_.box_before;
+  // The size: models up close lose a line and shrink or grow.
+  if (std::fabs(model_.width_mm - b0.size_x_mm) > 0.15 * b0.size_x_mm + 10.0 ||
+      std::fabs(model_.length_mm - b0.size_y_mm) > 0.15 * b0.size_y_mm + 10.0)
+    return true;
+  // The motion: at most the pusher's travel (plus the model's noise), and
+  // a turn the pushing model allows.
+  const Pose rel = b0.pose.inverse() * box_.pose;
+  const PushResponse pr = pilot::predictPush(b0, stroke_.prim, fp_);
+  const double moved = std::hypot(rel.x, rel.y);
+  if (moved > 1.2 * travel + 40.0) return true;
+  if (std::fabs(rel.theta) > std::fabs(pr.dtheta) * travel * 2.0 + 0.15) return true;
+  return false;
+}
+
+bool Pilot::tooCloseToJudge() const {
+  // The box centre nearer than the modelling range (less a margin for the
+  // walk's own error): its model is one of the poor close-range ones.
+  const Pose r = robotPose();
+  return std::hypot(box_.pose.x - r.x, box_.pose.y - r.y) < tune_.model_range_mm - 90.0;
+}
+
+void Pilot::stepBack(double mm, std::uint64_t now) {
+  const msg::Waypoint w = forward(-mm);
+  sendWalk(&w, 1, now);
+}
+
+double Pilot::rotationOffset(const PushPrimitive& base, double travel_mm, double want_rad) const {
+  // The line offset (left of the centre, along the face) whose predicted
+  // turn over travel_mm is nearest to want_rad; among equals the nearest
+  // to the base line.  Scanned in 5 mm steps over the usable face.
+  const double limit = std::max(0.0, pilot::faceHalfLength(box_, base.face) - 10.0);
+  double best = base.offset_mm, best_cost = 1e30;
+  for (double off = -limit; off <= limit + 1e-9; off += 5.0) {
+    PushPrimitive p = base;
+    p.offset_mm = off;
+    const PushResponse r = push_adapt_.apply(pilot::predictPush(box_, p, fp_));
+    const double cost = std::fabs(r.dtheta * travel_mm - want_rad) + 1e-4 * std::fabs(off - base.offset_mm);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = off;
+    }
+  }
+  return best;
+}
+
 void Pilot::decidePush(std::uint64_t now) {
   observeStroke();
   if (stuck_ >= 3) {
@@ -611,13 +703,28 @@ void Pilot::decidePush(std::uint64_t now) {
       return;
     }
   }
+  retreats_ = 0;
   const double tol_t = std::max(5.0, 0.03 * D);
+  const double tol_r = tune_.push_rot_tolerance_rad;
+  // The request's own tolerance is 15 % and 10 deg; the Pilot claims
+  // success only well inside it (its belief after strokes carries the
+  // odometry's error over the contact walks).
+  const double over_t = std::max(15.0, 0.08 * D);
   const bool done_t = D <= 0.0 || disp >= D - tol_t;
-  const bool done_r = R == 0.0f || (R > 0.0f ? rot >= R - 0.035 : rot <= R + 0.035);
-  if (pushing_ && done_t && done_r) {
+  const bool over = D > 0.0 && disp > D + over_t;
+  const double rot_err = rot - R;
+  const bool done_r = R == 0.0f ? std::fabs(rot) <= tol_r
+                                : (R > 0.0f ? rot >= R - 0.035 : rot <= R + 0.035);
+  if (pushing_ && done_t && (done_r || over)) {
     char text[48];
-    std::snprintf(text, sizeof text, "pushed %.0f mm, turned %.1f deg", disp, rot * 57.29578);
-    finish(msg::PilotEvent::kSuccess, msg::PilotEvent::kNone, text, std::fabs(disp - D), rot - R, now);
+    const bool ok = !over && (R == 0.0f || std::fabs(rot_err) <= 0.13);
+    if (ok) {
+      std::snprintf(text, sizeof text, "pushed %.0f mm, turned %.1f deg", disp, rot * 57.29578);
+      finish(msg::PilotEvent::kSuccess, msg::PilotEvent::kNone, text, std::fabs(disp - D), rot_err, now);
+    } else {
+      std::snprintf(text, sizeof text, "overshot: %.0f mm, turned %.1f deg", disp, rot * 57.29578);
+      finish(msg::PilotEvent::kFailure, msg::PilotEvent::kUnreachable, text, std::fabs(disp - D), rot_err, now);
+    }
     return;
   }
   // The line of action, object-centric: through the requested start
@@ -634,12 +741,12 @@ void Pilot::decidePush(std::uint64_t now) {
     const double sign = R > 0.0f ? -1.0 : 1.0;   // turning left needs contact right of the centre
     line_shift_mm_ += 25.0 * sign;
   }
+  const Vec2 left(-std::sin(alpha), std::cos(alpha));
+  const int fi = static_cast<int>(std::lround(normalizeAngle(alpha) / 1.5707963267948966));
+  const double face_limit = pilot::faceHalfLength(box_, (fi % 4 + 4) % 4) - 5.0;
   if (line_shift_mm_ != 0.0) {
-    const Vec2 left(-std::sin(alpha), std::cos(alpha));
-    const int f = static_cast<int>(std::lround(normalizeAngle(alpha) / 1.5707963267948966));
-    const double limit = pilot::faceHalfLength(box_, (f % 4 + 4) % 4) - 5.0;
     const double off = left.dot(start_obj) + line_shift_mm_;
-    const double clamped = std::max(-limit, std::min(limit, off));
+    const double clamped = std::max(-face_limit, std::min(face_limit, off));
     start_obj += (clamped - left.dot(start_obj)) * left;
   }
   // The nearest face-normal primitive gives the prior for this line.
@@ -648,18 +755,46 @@ void Pilot::decidePush(std::uint64_t now) {
   prim.face = (face % 4 + 4) % 4;
   const double fa = pilot::faceAngle(prim.face);
   prim.offset_mm = -std::sin(fa) * start_obj.x() + std::cos(fa) * start_obj.y();
-  push_prim_ = prim;
   // Travel after contact still needed, scaled by how the box responded so far.
-  const PushResponse resp = push_adapt_.apply(pilot::predictPush(box_, prim, fp_));
+  PushResponse resp = push_adapt_.apply(pilot::predictPush(box_, prim, fp_));
   double travel = 1e9;
-  if (!done_t) travel = std::min(travel, (D - disp) / std::max(0.2, std::hypot(resp.dx, resp.dy)));
-  if (!done_r) {
+  const double max_contact = static_cast<double>(req_.max_walk_mm);
+  if (!done_t) {
+    double rem = D - disp;
+    // A long push stops short and finishes after a look: the box's travel
+    // per stroke is the least certain number here.
+    if (rem > 3.0 * tune_.stop_short_mm) rem -= tune_.stop_short_mm;
+    travel = std::min(travel, rem / std::max(0.2, std::hypot(resp.dx, resp.dy)));
+  } else if (R == 0.0f) {
+    // Distance reached, heading not: a short turning push within the
+    // overshoot the tolerance leaves, if it leaves enough for one.
+    travel = std::max(0.0, D + 0.5 * over_t - disp) / std::max(0.2, std::hypot(resp.dx, resp.dy));
+    if (travel < 20.0) {
+      char text[48];
+      const bool ok = std::fabs(rot) <= 0.13;
+      std::snprintf(text, sizeof text, "pushed %.0f mm, turned %.1f deg", disp, rot * 57.29578);
+      finish(ok ? msg::PilotEvent::kSuccess : msg::PilotEvent::kFailure,
+             ok ? msg::PilotEvent::kNone : msg::PilotEvent::kUnreachable, text, std::fabs(disp - D), rot_err, now);
+      return;
+    }
+  }
+  if (R != 0.0f && !done_r) {
     const double k = std::fabs(resp.dtheta) > 1e-4 ? std::fabs(resp.dtheta) : 5e-4;
     // Approach the requested rotation from below: the box's turn rate is
     // the least certain part of the pushing model.
     travel = std::min(travel, std::min(0.8 * std::fabs(R - rot), 0.2) / k);
   }
-  strokeOrApproach(start_obj, alpha, prim, std::max(travel, 5.0), now);
+  travel = clampd(travel, 5.0, max_contact);
+  // A translation push holds the box's heading: when it has turned (the
+  // walk's heading drift carries the box with the chest), push off the
+  // centre line to turn it back over this stroke.
+  if (R == 0.0f && std::fabs(rot) > 0.5 * tol_r) {
+    prim.offset_mm = rotationOffset(prim, travel, -rot);
+    start_obj += (prim.offset_mm - left.dot(start_obj)) * left;
+    resp = push_adapt_.apply(pilot::predictPush(box_, prim, fp_));
+  }
+  push_prim_ = prim;
+  strokeOrApproach(start_obj, alpha, prim, travel, now);
 }
 
 bool Pilot::strokeOrApproach(const Vec2& start_obj, double alpha, const PushPrimitive& prim,
@@ -671,9 +806,10 @@ bool Pilot::strokeOrApproach(const Vec2& start_obj, double alpha, const PushPrim
   const double lateral = pilot::sideOfLine(line, Vec2(r.x, r.y));
   const double heading_err = angleDiff(line.heading, r.theta);
   const double depth = support(box_, alpha);
-  // Placed for a stroke: behind the box on the line, roughly facing along it.
-  const bool placed = along < -(depth + fp_.front_mm - 25.0) && std::fabs(lateral) < 90.0 &&
-                      std::fabs(heading_err) < 0.35;
+  // Placed for a stroke: behind the box on the line, roughly facing along
+  // it, no farther back than the modelling range allows.
+  const bool placed = along < -(depth + fp_.front_mm - 25.0) && along > -(tune_.model_range_mm + 250.0) &&
+                      std::fabs(lateral) < 90.0 && std::fabs(heading_err) < 0.35;
   if (!pushing_ || !placed) {
     if (pushing_) {   // lost the line (the box turned away): approach again
       pushing_ = false;
@@ -714,10 +850,14 @@ bool Pilot::strokeOrApproach(const Vec2& start_obj, double alpha, const PushPrim
     enterModel(now, now);
     return true;
   }
-  const double fwd = std::min(gap + travel_mm, static_cast<double>(req_.max_walk_mm));
+  // Walk up to the face and push travel_mm beyond it, then model the box
+  // (decide() steps back to the modelling range first when the model taken
+  // with the chest at the box does not fit what the stroke can have done).
+  const double fwd = std::max(0.0, gap) + std::min(travel_mm, static_cast<double>(req_.max_walk_mm));
   w[n++] = forward(fwd);
   phase_ = Phase::kPush;
   stroke_.valid = true;
+  stroke_.retreated = false;
   stroke_.prim = prim;
   stroke_.box_before = box_;
   stroke_.gap_mm = std::max(0.0, gap);

@@ -57,6 +57,15 @@ struct PilotTuning {
   double standoff_mm = 60.0;           // chest to face at a push start (mm)
   double pose_tolerance_mm = 25.0;     // PushToPose: stop within (mm)
   double pose_tolerance_rad = 0.06;    // (rad)
+  // Pushing under visual feedback: models taken with the chest at the box
+  // can be poor (the camera sees one face, near its minimum range).  After
+  // a stroke, a model that does not fit the box's size or what the push can
+  // have done is not believed: the robot steps back until the box centre is
+  // this far away and models again; the stroke is measured from there (mm).
+  double model_range_mm = 350.0;
+  double max_retreat_mm = 200.0;       // at most this far back after a stroke (mm)
+  double push_rot_tolerance_rad = 0.06;   // PushTarget: rotation to hold or reach (rad)
+  double stop_short_mm = 35.0;         // a long push aims this short, then finishes (mm)
   int views_to_average = 6;            // fresh views averaged before each decision
   std::uint64_t settle_us = 150000;    // a view counts once this long after a walk (us)
   std::uint64_t model_timeout_us = 2500000;  // wait for a fresh view (us)
@@ -99,6 +108,9 @@ class Pilot {
   // The box at the first push stroke (corrected world) and now (odometry frame).
   const pilot::Box& startBox() const { return start_box_; }
   const pilot::Box& box() const { return box_; }
+  // The Pilot's drift correction: its world (the odometry frame when the
+  // request began, corrected by the box as a landmark) from the odometry frame.
+  const pilot::Pose& worldFromOdom() const { return world_from_odom_; }
 
  private:
   struct Stroke {
@@ -109,6 +121,7 @@ class Pilot {
     double forward_mm = 0.0;    // planned forward walk
     double odo_start_mm = 0.0;  // odometry distance when the queue was sent
     pilot::Pose robot_start;    // odometry pose when the queue was sent
+    bool retreated = false;     // stepped back to re-model after it
   };
 
   void decide(std::uint64_t now);
@@ -124,6 +137,10 @@ class Pilot {
   bool strokeOrApproach(const pilot::Vec2& start_object, double push_angle_object,
                         const pilot::PushPrimitive& prim, double travel_mm, std::uint64_t now);
   void observeStroke();
+  bool tooCloseToJudge() const;
+  bool closeModelSuspect() const;   // after a stroke: the model up close does not fit
+  void stepBack(double mm, std::uint64_t now);
+  double rotationOffset(const pilot::PushPrimitive& base, double travel_mm, double want_rad) const;
 
   pilot::GotoParams gotoParams(const pilot::Vec2& goal_object, double goal_theta_object,
                                double arrive_mm, double arrive_rad) const;
@@ -150,6 +167,7 @@ class Pilot {
   std::uint32_t next_queue_id_ = 1, walking_queue_id_ = 0;
   int cycles_ = 0, reacquire_attempts_ = 0, strokes_ = 0, stuck_ = 0, approaches_ = 0;
   int reacquire_step_ = 0;
+  int retreats_ = 0;
 
   msg::Odometry odom_{};
   bool have_odom_ = false;
@@ -167,6 +185,7 @@ class Pilot {
   double contact_travel_mm_ = 0.0;   // pusher travel after contact, this request (mm)
   // Odometry scale learnt while the box stands still (true / odometry).
   pilot::Pose rel_robot_, rel_odo_;  // robot in the box frame, and by odometry, at the last decision
+  double rel_dist_ = 0.0;            // odometry path length at the last decision (mm)
   bool have_rel_ = false;
   double sxy_ = 0.0, sxx_ = 0.0;
   double h_aa_ = 0.0, h_ad_ = 0.0, h_dd_ = 0.0, h_ae_ = 0.0, h_de_ = 0.0;   // heading-error fit
@@ -179,6 +198,9 @@ class Pilot {
   int avg_n_ = 0;                 // views averaged for the next decision
   double avg_x_ = 0.0, avg_y_ = 0.0, avg_c_ = 0.0, avg_s_ = 0.0;
   std::uint64_t avg_last_us_ = 0;
+  std::uint32_t avg_last_views_ = 0;   // the model's view count when last averaged in
+  std::uint32_t views_mark_ = 0;       // the model's view count when the last walk ended
+  bool have_views_mark_ = false;
   bool pushing_ = false;       // PushTarget: start pose reached, strokes under way
   Stroke stroke_;
   pilot::PushPrimitive push_prim_;          // PushTarget: the request's line of action

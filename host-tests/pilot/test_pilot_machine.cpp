@@ -24,6 +24,14 @@ struct ExactWorld {
   double flip_after_s = -1.0;   // report the orientation turned by pi from then on
   double nudge_after_s = -1.0;  // someone moves the box by nudge_mm then
   Vec2 nudge_mm{0.0, 0.0};
+  // As cognition does: the model goes out with every frame and counts the
+  // views merged into it.  count_views: fill TargetModel::views.
+  bool count_views = false;
+  std::uint32_t views = 0;
+  bool blind_after_contact = false;   // no view merges once the box was pushed (stale model)
+  bool pushed = false;
+  double close_shrink_mm = -1.0;      // views with the box centre nearer than this shrink its size
+  int back_walks = 0;                 // backward walks (stepping back to re-model)
   std::uint64_t now = 0;
   std::uint32_t queue_id = 0;
   std::uint8_t queue_state = msg::WaypointStatus::kIdle;
@@ -31,6 +39,7 @@ struct ExactWorld {
   double distance = 0.0;
   int aborts = 0, queues = 0, scans = 0;
   std::vector<msg::PilotEvent> events;
+  Box seen;   // the box as last merged into the model
 
   void walk(const msg::WaypointQueue& q) {
     ++queues;
@@ -51,11 +60,13 @@ struct ExactWorld {
         const double gap = pilot::chestGap(box, robot, fp);
         if (gap >= 0.0 && w.x_mm > gap) {
           const double push = w.x_mm - gap;
+          pushed = true;
           if (stuck) step = Pose(gap, 0.0, 0.0);
           else box.pose = Pose(box.pose.x + push * std::cos(robot.theta), box.pose.y + push * std::sin(robot.theta),
                                box.pose.theta);
         }
       }
+      if (w.kind == msg::Waypoint::kEgocentric && w.x_mm < 0.0f && w.y_mm == 0.0f) ++back_walks;
       distance += std::hypot(step.x, step.y);
       robot = robot * step;
     }
@@ -87,16 +98,28 @@ struct ExactWorld {
       s.state = queue_state;
       p.onWaypointStatus(s);
       if (visible && now % 256000 == 0) {
+        const bool merged = !(blind_after_contact && pushed);
+        if (merged) {
+          ++views;
+          seen = box;
+        }
         msg::TargetModel m{};
+        if (count_views) m.views = views;
         m.timestamp_us = now;
         m.present = 1;
         m.resolved = 1;
-        m.x_mm = static_cast<float>(box.pose.x);
-        m.y_mm = static_cast<float>(box.pose.y);
+        const Box& b = count_views ? seen : box;
+        m.x_mm = static_cast<float>(b.pose.x);
+        m.y_mm = static_cast<float>(b.pose.y);
         const bool flipped = flip_after_s >= 0.0 && now > flip_after_s * 1e6;
-        m.orientation_rad = static_cast<float>(normalizeAngle(box.pose.theta + (flipped ? 3.14159265 : 0.0)));
-        m.length_mm = static_cast<float>(box.size_y_mm);   // TargetModel: length along the box's y
-        m.width_mm = static_cast<float>(box.size_x_mm);
+        m.orientation_rad = static_cast<float>(normalizeAngle(b.pose.theta + (flipped ? 3.14159265 : 0.0)));
+        m.length_mm = static_cast<float>(b.size_y_mm);   // TargetModel: length along the box's y
+        m.width_mm = static_cast<float>(b.size_x_mm);
+        if (close_shrink_mm > 0.0 && std::hypot(b.pose.x - robot.x, b.pose.y - robot.y) < close_shrink_mm) {
+          // Up close one line is lost: a model half as deep, its centre off.
+          m.width_mm = static_cast<float>(0.5 * b.size_x_mm);
+          m.x_mm += 60.0f;
+        }
         m.height_mm = 100.0f;
         p.onTarget(m);
       }
@@ -174,6 +197,44 @@ TEST(PilotMachine, PushFromEverySide) {
     EXPECT_NEAR(d.x(), 250.0 * std::cos(pilot::faceAngle(face)), 20.0) << face;
     EXPECT_NEAR(d.y(), 250.0 * std::sin(pilot::faceAngle(face)), 20.0) << face;
   }
+}
+
+TEST(PilotMachine, StaleModelAfterAStrokeIsNotTakenForAFreshView) {
+  // Cognition keeps publishing its model, stamped with each frame, when no
+  // view merges any more (the box pushed out of the model's gate): the
+  // Pilot must not read the old box position as "the box did not move" and
+  // push on, nor claim success; it ends with the target lost.
+  ExactWorld w = frontOfBox();
+  w.count_views = true;
+  w.blind_after_contact = true;
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 30);
+  r.push_distance_mm = 400.0f;
+  const Box start = w.box;
+  ASSERT_EQ(w.run(p, 600.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kFailure) << w.events[0].text;
+  EXPECT_EQ(w.events[0].reason, msg::PilotEvent::kTargetLost) << w.events[0].text;
+  // One stroke only: no second push on a box believed not to have moved.
+  const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
+  EXPECT_LT(moved, 250.0);
+}
+
+TEST(PilotMachine, PoorCloseRangeModelAfterAStrokeStepsBackToReModel) {
+  // Views with the chest at the box give a model half as deep and 60 mm
+  // off: the Pilot steps back to the modelling range after each stroke and
+  // measures the push from there, ending near the requested distance.
+  ExactWorld w = frontOfBox();
+  w.count_views = true;
+  w.close_shrink_mm = 250.0;   // the chest at the face: 220 mm; the push start: 280 mm
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 31);
+  r.push_distance_mm = 400.0f;
+  const Box start = w.box;
+  ASSERT_EQ(w.run(p, 600.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_GE(w.back_walks, 2) << w.events[0].text;
+  const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
+  EXPECT_NEAR(moved, 400.0, 25.0);
 }
 
 TEST(PilotMachine, StuckBoxFailsWithReason) {
