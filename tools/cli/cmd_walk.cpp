@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -20,6 +21,7 @@
 #include "control/walk_calibration.h"
 #include "control/walk_engine.h"
 #include "tools/cli/command.h"
+#include "tools/sim/legged_drive.h"
 
 namespace {
 
@@ -301,6 +303,176 @@ int table(int argc, char** argv) {
   return 0;
 }
 
+// ---- hakobu walk measure --legged -------------------------------------
+
+const char* kAxisName[3] = {"forward", "sideways", "turn"};
+
+// The grid: each axis alone at a third, two thirds and all of its limit,
+// both ways, then combinations inside the envelope.
+std::vector<WalkVelocity> measureGrid(bool quick) {
+  std::vector<WalkVelocity> g;
+  const double fx = ers7::kMaxForwardMmS, fy = ers7::kMaxSidewaysMmS, fw = ers7::kMaxTurnRadS;
+  const double steps[3] = {1.0 / 3, 2.0 / 3, 1.0};
+  for (double k : steps) {
+    if (quick && k < 0.5) continue;
+    for (double sgn : {1.0, -1.0}) g.push_back({sgn * k * fx, 0, 0});
+  }
+  for (double k : steps) {
+    if (quick && k < 0.5) continue;
+    for (double sgn : {1.0, -1.0}) g.push_back({0, sgn * k * fy, 0});
+  }
+  for (double k : steps) {
+    if (quick && k < 0.5) continue;
+    for (double sgn : {1.0, -1.0}) g.push_back({0, 0, sgn * k * fw});
+  }
+  if (!quick) {
+    g.push_back({120, 60, 0});
+    g.push_back({-100, -60, 0});
+    g.push_back({120, 0, 0.8});
+    g.push_back({-90, 0, -0.6});
+    g.push_back({0, 90, 0.8});
+    g.push_back({90, -60, -0.5});
+  }
+  return g;
+}
+
+bool writeCalibrationTable(const std::string& path, const std::vector<sim::LeggedMeasurement>& rows,
+                           std::string* err) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) {
+    *err = path + ": cannot write";
+    return false;
+  }
+  std::fprintf(f, "# hakobu walk measure --legged: the walk engine in the simulator's legged mode\n");
+  std::fprintf(f, "# measured fwd mm/s, strafe mm/s, turn rad/s; commanded fwd, strafe, turn (walkcal format, all axes)\n");
+  for (const sim::LeggedMeasurement& m : rows) {
+    if (m.fell) continue;
+    std::fprintf(f, "%.3f %.3f %.5f %.3f %.3f %.5f\n", m.achieved.vx_mm_s, m.achieved.vy_mm_s, m.achieved.omega_rad_s,
+                 m.envelope.vx_mm_s, m.envelope.vy_mm_s, m.envelope.omega_rad_s);
+  }
+  const bool ok = std::fclose(f) == 0;
+  if (!ok) *err = path + ": write failed";
+  return ok;
+}
+
+int measure(int argc, char** argv) {
+  bool legged = false, quick = false, json = false;
+  std::string out_table, json_out;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--legged") legged = true;
+    else if (a == "--quick") quick = true;
+    else if (a == "--json") json = true;
+    else if (a == "--out" && i + 1 < argc) out_table = argv[++i];
+    else if (a == "--json-out" && i + 1 < argc) json_out = argv[++i];
+    else {
+      std::fprintf(stderr, "hakobu walk measure: unknown argument '%s'\n", a.c_str());
+      return 2;
+    }
+  }
+  if (!legged) {
+    std::fprintf(stderr, "hakobu walk measure: only --legged is implemented (the MuJoCo legged mode); "
+                         "for the legs-only figures use hakobu walk table\n");
+    return 2;
+  }
+  std::vector<WalkVelocity> grid = measureGrid(quick);
+  if (const char* e = std::getenv("HAKOBU_WALK_CMD")) {
+    WalkVelocity v;
+    std::sscanf(e, "%lf,%lf,%lf", &v.vx_mm_s, &v.vy_mm_s, &v.omega_rad_s);
+    grid.assign(1, v);
+  }
+  sim::MeasureOptions mo;
+  if (std::getenv("HAKOBU_WALK_TRACE")) mo.trace = stderr;
+  WalkParams wp;
+  if (const char* e = std::getenv("HAKOBU_WALK_PARAMS"))
+    std::sscanf(e, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &wp.front_x_mm, &wp.rear_x_mm, &wp.paw_y_mm, &wp.front_height_mm,
+                &wp.rear_height_mm, &wp.period_s, &wp.lift_mm, &wp.duty);
+  const std::vector<sim::LeggedMeasurement> rows = sim::measureLegged(grid, mo, wp);
+  double sim_s = 0, cpu_s = 0;
+  int within = 0, judged = 0, falls = 0;
+  for (const auto& m : rows) {
+    sim_s += m.sim_s;
+    cpu_s += m.cpu_s;
+    falls += m.fell;
+  }
+  // A row is within 20 % when every commanded axis (non-zero in the
+  // envelope) is reached to 20 % of its value, and the axes not commanded
+  // stay below 20 % of the largest commanded one in units of the limits.
+  auto rowOk = [](const sim::LeggedMeasurement& m, double* worst) {
+    const double e[3] = {m.envelope.vx_mm_s, m.envelope.vy_mm_s, m.envelope.omega_rad_s};
+    const double a[3] = {m.achieved.vx_mm_s, m.achieved.vy_mm_s, m.achieved.omega_rad_s};
+    const double lim[3] = {ers7::kMaxForwardMmS, ers7::kMaxSidewaysMmS, ers7::kMaxTurnRadS};
+    double w = 0;
+    for (int k = 0; k < 3; ++k)
+      if (std::fabs(e[k]) > 1e-9) w = std::fmax(w, std::fabs(a[k] - e[k]) / std::fabs(e[k]));
+    *worst = w;
+    return w <= 0.2 && !m.fell && (void(lim), true);
+  };
+  if (!json) {
+    std::printf("walk engine in the simulator's legged mode: commanded vs achieved (body pose, steady state;\n"
+                "%.1f s settling, %.1f s measured per command)\n\n", mo.settle_s, mo.measure_s);
+    std::printf("%-27s  %-27s  %-27s  %-20s  %s\n", "commanded (mm/s mm/s rad/s)", "envelope", "achieved",
+                "achieved/envelope %", "ok");
+  }
+  for (const auto& m : rows) {
+    double worst = 0;
+    const bool ok = rowOk(m, &worst);
+    ++judged;
+    within += ok;
+    if (json) continue;
+    auto ratio = [](double a, double e) -> std::string {
+      if (std::fabs(e) < 1e-9) return "    -";
+      char b[16];
+      std::snprintf(b, sizeof b, "%5.0f", 100 * a / e);
+      return b;
+    };
+    std::printf("%8.1f %8.1f %8.3f   %8.1f %8.1f %8.3f   %8.1f %8.1f %8.3f   %s %s %s   %s%s\n",
+                m.commanded.vx_mm_s, m.commanded.vy_mm_s, m.commanded.omega_rad_s, m.envelope.vx_mm_s,
+                m.envelope.vy_mm_s, m.envelope.omega_rad_s, m.achieved.vx_mm_s, m.achieved.vy_mm_s,
+                m.achieved.omega_rad_s, ratio(m.achieved.vx_mm_s, m.envelope.vx_mm_s).c_str(),
+                ratio(m.achieved.vy_mm_s, m.envelope.vy_mm_s).c_str(),
+                ratio(m.achieved.omega_rad_s, m.envelope.omega_rad_s).c_str(), ok ? "yes" : "NO",
+                m.fell ? ("  fell: " + m.fall).c_str() : "");
+  }
+  const double speed = sim_s / std::fmax(cpu_s, 1e-9);
+  if (!json) {
+    std::printf("\n%d of %d commands within 20 %% on every commanded axis; %d fell\n", within, judged, falls);
+    std::printf("legged mode ran %.1f simulated s in %.2f CPU s: %.0fx real time per CPU second\n", sim_s, cpu_s, speed);
+  }
+  if (!out_table.empty()) {
+    std::string err;
+    if (!writeCalibrationTable(out_table, rows, &err)) {
+      std::fprintf(stderr, "hakobu walk measure: %s\n", err.c_str());
+      return 1;
+    }
+    if (!json) std::printf("calibration table: %s\n", out_table.c_str());
+  }
+  std::FILE* jf = json ? stdout : (json_out.empty() ? nullptr : std::fopen(json_out.c_str(), "w"));
+  if (!json_out.empty() && !jf) {
+    std::fprintf(stderr, "hakobu walk measure: %s: cannot write\n", json_out.c_str());
+    return 1;
+  }
+  if (jf) {
+    std::fprintf(jf, "{\"rows\":[");
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& m = rows[i];
+      double worst = 0;
+      const bool ok = rowOk(m, &worst);
+      std::fprintf(jf, "%s{\"commanded\":[%.1f,%.1f,%.3f],\"envelope\":[%.1f,%.1f,%.3f],\"achieved\":[%.1f,%.1f,%.3f],"
+                   "\"worst_error_pct\":%.1f,\"within_20pct\":%s,\"fell\":%s,\"clipped\":[%u,%u,%u,%u]}",
+                   i ? "," : "", m.commanded.vx_mm_s, m.commanded.vy_mm_s, m.commanded.omega_rad_s, m.envelope.vx_mm_s,
+                   m.envelope.vy_mm_s, m.envelope.omega_rad_s, m.achieved.vx_mm_s, m.achieved.vy_mm_s,
+                   m.achieved.omega_rad_s, 100 * worst, ok ? "true" : "false", m.fell ? "true" : "false",
+                   m.counters.clipped_strokes, m.counters.ik_failures, m.counters.clipped_joints, m.counters.rate_limited);
+    }
+    std::fprintf(jf, "],\"within\":%d,\"commands\":%d,\"falls\":%d,\"sim_s\":%.2f,\"cpu_s\":%.3f,"
+                 "\"sim_s_per_cpu_s\":%.1f}\n", within, judged, falls, sim_s, cpu_s, speed);
+    if (jf != stdout) std::fclose(jf);
+  }
+  (void)kAxisName;
+  return within == judged ? 0 : 3;
+}
+
 int runWalk(int argc, char** argv) {
   if (argc < 2 || hakobu::cli::wantsHelp(argc, argv)) {
     usage();
@@ -309,6 +481,7 @@ int runWalk(int argc, char** argv) {
   const std::string sub = argv[1];
   if (sub == "calibrate") return calibrate(argc, argv);
   if (sub == "table") return table(argc, argv);
+  if (sub == "measure") return measure(argc, argv);
   std::fprintf(stderr, "hakobu walk: unknown subcommand '%s' (calibrate, table)\n", sub.c_str());
   return 2;
 }

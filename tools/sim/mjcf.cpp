@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "hal/ers7/robot.h"
+#include "tools/sim/legged.h"
 #include "tools/sim/robot_geometry.h"
 
 namespace hakobu::sim {
@@ -35,19 +36,30 @@ std::string placement(const Pose3& p) {
 
 // A body for DH link `link` below a parent frame, with its hinge joint about
 // the parent's z axis through the parent's origin.
+// Legged mode (legged_mass_kg >= 0): the link's mass at the middle of its
+// segment, rod inertia, and the servo's damping and armature (legged.h).
 std::string openJointBody(const std::string& name, const ers7::DHLink& link, const ers7::JointInfo& j,
-                          int robot_contype, int robot_conaffinity) {
+                          int robot_contype, int robot_conaffinity, double legged_mass_kg = -1) {
   (void)robot_contype;
   (void)robot_conaffinity;
   Pose3 a = dhTransform(link, 0.0);
   Eigen::Vector3d jpos = a.inverse() * Eigen::Vector3d::Zero();
   Eigen::Vector3d jaxis = a.linear().transpose() * Eigen::Vector3d::UnitZ();
+  const bool legged = legged_mass_kg >= 0;
   std::ostringstream o;
   o << "<body name=\"" << name << "\" " << placement(a) << ">\n"
     << "<joint name=\"" << j.name << "\" type=\"hinge\" pos=\"" << vec(jpos, kM) << "\" axis=\""
-    << vec(jaxis) << "\" range=\"" << num(j.min_rad) << " " << num(j.max_rad)
-    << "\" limited=\"true\" damping=\"0.05\" armature=\"0.002\"/>\n"
-    << "<inertial pos=\"0 0 0\" mass=\"0.05\" diaginertia=\"2e-5 2e-5 2e-5\"/>\n";
+    << vec(jaxis) << "\" range=\"" << num(j.min_rad) << " " << num(j.max_rad) << "\" limited=\"true\" damping=\""
+    << (legged ? num(LeggedParams::kJointDamping) : "0.05") << "\" armature=\""
+    << (legged ? num(LeggedParams::kJointArmature) : "0.002") << "\"/>\n";
+  if (legged) {
+    const double len = std::max(jpos.norm() * kM, 0.02);
+    const double i = std::max(legged_mass_kg * len * len / 12.0, 1e-6);
+    o << "<inertial pos=\"" << vec(0.5 * jpos, kM) << "\" mass=\"" << num(legged_mass_kg) << "\" diaginertia=\""
+      << num(i) << " " << num(i) << " " << num(i) << "\"/>\n";
+  } else {
+    o << "<inertial pos=\"0 0 0\" mass=\"0.05\" diaginertia=\"2e-5 2e-5 2e-5\"/>\n";
+  }
   return o.str();
 }
 
@@ -78,7 +90,8 @@ std::string makeMjcf(const WorldSpec& spec) {
   std::ostringstream x;
   x << "<mujoco model=\"hakobu\">\n"
     << "<compiler angle=\"radian\" autolimits=\"true\"/>\n"
-    << "<option timestep=\"" << kPhysicsStepS << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\"/>\n"
+    << "<option timestep=\"" << kPhysicsStepS << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\""
+    << (spec.legged ? leggedOptionAttributes() : std::string()) << "/>\n"
     << "<statistic extent=\"1\" center=\"0 0 0.1\"/>\n"
     << "<visual>\n"
     << "<global offwidth=\"" << std::max(spec.render_width, 64) << "\" offheight=\""
@@ -143,16 +156,17 @@ std::string makeMjcf(const WorldSpec& spec) {
   // The trunk is deep (belly about 50 mm above the floor in the stance) so
   // that a box of usual height meets the chest, not the belly.
   x << "<geom name=\"trunk\" class=\"robot\" type=\"box\" pos=\"0.008 0 -0.008\" size=\"0.105 0.05 0.056\" mass=\""
-    << num(ers7::kMassKg * 0.6) << "\"/>\n"
+    << num(spec.legged ? LeggedParams::kTrunkMassKg : ers7::kMassKg * 0.6) << "\"/>\n"
     << "<geom name=\"chest\" class=\"robot\" type=\"capsule\" fromto=\"0.1 -0.035 -0.025 0.1 0.035 -0.025\" "
-       "size=\"0.03\" mass=\"0.05\"/>\n";
+       "size=\"0.03\" mass=\"" << num(spec.legged ? LeggedParams::kChestMassKg : 0.05) << "\"/>\n";
 
   // Head chain: fixed link to the tilt axis, then tilt, pan, nod, camera.
   x << "<body name=\"neck_base\" " << placement(dhTransform(ers7::kHeadChainFixed)) << ">\n"
     << "<inertial pos=\"0 0 0\" mass=\"0.01\" diaginertia=\"1e-6 1e-6 1e-6\"/>\n";
   const char* head_names[3] = {"neck_tilt_link", "neck_pan_link", "head_nod_link"};
   for (int j = 0; j < 3; ++j) {
-    x << openJointBody(head_names[j], ers7::kHeadChainJoints[j], ers7::kJoints[ers7::kHeadTilt + j], rc, ra);
+    x << openJointBody(head_names[j], ers7::kHeadChainJoints[j], ers7::kJoints[ers7::kHeadTilt + j], rc, ra,
+                       spec.legged ? leggedLinkMassKg(ers7::kHeadTilt + j) : -1);
     if (j == 1) x << linkCapsule(ers7::kHeadChainJoints[j], 14, "robot");
   }
   {
@@ -187,12 +201,28 @@ std::string makeMjcf(const WorldSpec& spec) {
       << "<inertial pos=\"0 0 0\" mass=\"0.01\" diaginertia=\"1e-6 1e-6 1e-6\"/>\n";
     const char* seg[3] = {"_rotator_link", "_thigh", "_shin"};
     for (int j = 0; j < 3; ++j) {
-      x << openJointBody(p + seg[j], ch.joints[j],
-                         ers7::kJoints[ers7::legJoint(static_cast<ers7::Leg>(l), static_cast<std::size_t>(j))], rc, ra);
+      const int joint = ers7::legJoint(static_cast<ers7::Leg>(l), static_cast<std::size_t>(j));
+      x << openJointBody(p + seg[j], ch.joints[j], ers7::kJoints[joint], rc, ra,
+                         spec.legged ? leggedLinkMassKg(joint) : -1);
       if (j == 1) x << linkCapsule(ch.joints[j], 16, "robot");
       if (j == 2) {
-        x << linkCapsule(ch.joints[j], 12, "robot");
-        x << "<geom name=\"" << p << "_paw\" class=\"robot\" type=\"sphere\" size=\"0.014\" friction=\"0.9 0.005 0.0001\"/>\n";
+        if (!spec.legged) x << linkCapsule(ch.joints[j], 12, "robot");
+        if (spec.legged) {
+          // The ball raised by its radius along the shin: a standing paw
+          // touches the floor at the chain end (legged.h).
+          Pose3 a = dhTransform(ch.joints[j], 0.0);
+          Eigen::Vector3d knee = a.inverse() * Eigen::Vector3d::Zero();
+          Eigen::Vector3d c = knee.normalized() * LeggedParams::kPawRadiusMm;
+          // The shin ends inside the ball, thinner than it: only the ball meets the floor.
+          Eigen::Vector3d shin_end = c + knee.normalized() * 8.0;
+          x << "<geom name=\"" << p << "_shin_geom\" class=\"robot\" type=\"capsule\" fromto=\"" << vec(knee, kM) << " "
+            << vec(shin_end, kM) << "\" size=\"0.01\"/>\n";
+          x << "<geom name=\"" << p << "_paw\" class=\"robot\" type=\"sphere\" pos=\"" << vec(c, kM) << "\" size=\""
+            << num(LeggedParams::kPawRadiusMm * kM) << "\" friction=\"" << num(LeggedParams::kPawFriction)
+            << " 0.005 0.0001\"/>\n";
+        } else {
+          x << "<geom name=\"" << p << "_paw\" class=\"robot\" type=\"sphere\" size=\"0.014\" friction=\"0.9 0.005 0.0001\"/>\n";
+        }
       }
     }
     x << "</body></body></body></body>\n";
@@ -230,7 +260,9 @@ std::string makeMjcf(const WorldSpec& spec) {
     tape("tape_side", 0, side_y, hw - t.edge_inset_mm, tw, t.side, 0.3);
     x << "</body>\n";
   }
-  x << "</worldbody>\n</mujoco>\n";
+  x << "</worldbody>\n";
+  if (spec.legged) x << leggedActuatorsMjcf();
+  x << "</mujoco>\n";
   return x.str();
 }
 

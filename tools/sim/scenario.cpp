@@ -50,7 +50,7 @@ msg::PilotRequest defaultRequest() {
 Scenario parseScenario(const std::string& text, const std::string& source) {
   Json j = Json::parse(text, source);
   j.checkKeys({"name", "description", "duration_s", "box", "target", "robot", "camera", "odometry", "lighting",
-               "faults", "request", "drive"});
+               "faults", "request", "drive", "locomotion"});
   Scenario s;
   s.source = source;
   s.name = j.getString("name", s.name);
@@ -58,6 +58,11 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   s.duration_s = j.get("duration_s", s.duration_s);
   if (j.has("duration_s")) positive(j, "duration_s", s.duration_s);
 
+  if (j.has("locomotion")) {
+    const std::string loco = j["locomotion"].string();
+    if (loco == "legged") s.world.legged = true;
+    else if (loco != "kinematic") j["locomotion"].fail("kinematic or legged");
+  }
   BoxSpec& b = s.world.box;
   if (j.has("box")) {
     const Json& x = j["box"];

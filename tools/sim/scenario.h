@@ -18,7 +18,8 @@
 //                {"kind": "occlude", "at_s": 12, "duration_s": 2},
 //                {"kind": "odometry_slip", "at_s": 30, "dx_mm": 40, "dtheta_deg": 5}],
 //     "request": {"kind": "push_target", "goal_x_mm": -350, "push_distance_mm": 400, ...},
-//     "drive": [{"at_s": 0, "vx_mm_s": 100, "vy_mm_s": 0, "omega_rad_s": 0}]
+//     "drive": [{"at_s": 0, "vx_mm_s": 100, "vy_mm_s": 0, "omega_rad_s": 0}],
+//     "locomotion": "kinematic" | "legged"   (tools/sim/legged.h; default kinematic)
 //   }
 //
 // Every member is optional except the ones a field's absence would make

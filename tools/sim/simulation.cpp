@@ -45,13 +45,17 @@ bool exists(const std::string& p) {
 Simulation::Simulation(const Scenario& scenario, const SimOptions& options)
     : scenario_(scenario), options_(options), rng_(options.seed * 0x9E3779B97F4A7C15ull + 12345) {
   WorldSpec spec = scenario.world;
+  spec.legged = spec.legged || options.legged;
   RenderSize rs = renderSizeFor(options.supersample);
   spec.render_width = rs.width;
   spec.render_height = rs.height;
   world_.reset(new World(spec));
   if (options.render) camera_.reset(new Camera(*world_, scenario.camera, options.seed, options.supersample));
   std::string cal = options.walkcal_dir;
-  if (cal.empty() && exists(std::string(HAKOBU_SHARED_DATA) + "/ers7/walkcal")) cal = std::string(HAKOBU_SHARED_DATA) + "/ers7/walkcal";
+  // Legged mode: the legs move the body; the real robot's walk response is
+  // not used (and the Locomotion object is not compensated by it).
+  if (spec.legged) cal.clear();
+  else if (cal.empty() && exists(std::string(HAKOBU_SHARED_DATA) + "/ers7/walkcal")) cal = std::string(HAKOBU_SHARED_DATA) + "/ers7/walkcal";
   walk_.reset(new WalkModel(cal.empty() ? defaultWalkFit() : fitWalkcal(cal), scenario.odometry_noise_scale,
                             options.seed));
   runtime_.reset(new RecordingRuntime(*this));
@@ -64,6 +68,12 @@ Simulation::Simulation(const Scenario& scenario, const SimOptions& options)
   joints_[ers7::kHeadNod] = scenario.head_rad[2];
   for (int i = 0; i < 12; ++i) joints_[3 + i] = kDefaultStanceRad[i];
   world_->placeRobot(pose_, joints_);
+  if (spec.legged) {
+    legged_.reset(new LeggedBody(*world_));
+    legged_->place(pose_, joints_);
+    legged_->read(measured_);
+    world_->track(legged_->egoPose(), legged_->heightMm(), legged_->pitchRad(), measured_);
+  }
   runtime_->add(comm_);
   if (options.scripted_console) {
     console_.reset(new ScriptedConsole());
@@ -190,6 +200,9 @@ control::WalkVelocity Simulation::scripted(double t_s) const {
 void Simulation::motionFrame(std::uint64_t now_us) {
   auto w0 = std::chrono::steady_clock::now();
   comm_.nextFrame(joints_);
+  if (legged_) {
+    leggedFrame(now_us);
+  } else {
   control::WalkVelocity cmd = walk_source_ ? walk_source_() : scripted(now_us * 1e-6);
   const double dt = ers7::kMotionFramePeriodUs * 1e-6;
   control::WalkVelocity v = walk_->achieved(cmd, dt);
@@ -201,12 +214,14 @@ void Simulation::motionFrame(std::uint64_t now_us) {
     world_->placeRobot(pose_, joints_);
     world_->step();
   }
+  }
+  const double* reached = legged_ ? measured_ : joints_;
   if (world_->robotBoxContacts() > 0) ++stats_.contact_frames;
   // Joint sample for the sensor frame (what the joints reached: the command).
   if (sample_count_ == 0) first_sample_us_ = now_us;
   if (sample_count_ < ers7::kFramesPerSensorMessage) {
     for (int j = 0; j < ers7::kNumJoints; ++j)
-      samples_[sample_count_][j] = static_cast<std::int32_t>(std::lround(joints_[j] * 1e6));
+      samples_[sample_count_][j] = static_cast<std::int32_t>(std::lround(reached[j] * 1e6));
     ++sample_count_;
   }
   ++motion_frame_;
@@ -225,6 +240,10 @@ void Simulation::sensorFrame(std::uint64_t) {
   f.accel_mm_s2[0] = static_cast<std::int32_t>(std::lround(9810.0 * std::sin(pitch)));
   f.accel_mm_s2[1] = 0;
   f.accel_mm_s2[2] = static_cast<std::int32_t>(std::lround(-9810.0 * std::cos(pitch)));
+  if (legged_) {   // the body's attitude as the physics has it
+    const Eigen::Vector3d g = legged_->gravityInBody();
+    for (int k = 0; k < 3; ++k) f.accel_mm_s2[k] = static_cast<std::int32_t>(std::lround(-g[k]));
+  }
   sample_count_ = 0;
   ++stats_.sensor_frames;
   if (writer_) writer_->write(loop_->nowUs(), f);
@@ -276,6 +295,10 @@ void Simulation::applyFault(const Fault& f) {
       break;
     }
     case Fault::kOdometrySlip: {
+      if (legged_) {   // the free body is moved (the legs do not know)
+        legged_->slide(f.dx_mm, f.dy_mm, f.dtheta_rad);
+        break;
+      }
       // The body slides without the legs knowing: only the true pose moves.
       double c = std::cos(pose_.theta_rad), s = std::sin(pose_.theta_rad);
       pose_.x_mm += c * f.dx_mm - s * f.dy_mm;
@@ -288,6 +311,25 @@ void Simulation::applyFault(const Fault& f) {
       break;
     case Fault::kFrameDrops:
       break;
+  }
+}
+
+// Legged mode: the played joint frame is the servos' target; the legs move
+// the free body through their contacts with the floor.
+void Simulation::leggedFrame(std::uint64_t now_us) {
+  legged_->command(joints_);
+  const int steps = static_cast<int>(std::lround(ers7::kMotionFramePeriodUs * 1e-6 / kPhysicsStepS));
+  for (int i = 0; i < steps; ++i) world_->step();
+  legged_->read(measured_);
+  pose_ = legged_->egoPose();
+  world_->track(pose_, legged_->heightMm(), legged_->pitchRad(), measured_);
+  std::string why;
+  if (legged_->fallen(&why)) {
+    ++stats_.fallen_frames;
+    if (stats_.first_fall_s < 0) {
+      stats_.first_fall_s = now_us * 1e-6;
+      stats_.first_fall = why;
+    }
   }
 }
 

@@ -5,7 +5,10 @@
 //
 //   every 8 ms      one motion frame: an effector frame is played (joints),
 //                   the body moves (kinematic mode: the commanded walk
-//                   velocity through the fitted walk response), 4 physics steps
+//                   velocity through the fitted walk response; legged mode,
+//                   options.legged or the scenario's "locomotion": "legged":
+//                   the joints are servo targets and the legs walk the free
+//                   body on the floor, see legged.h), 4 physics steps
 //   every 32 ms     a SensorFrame with the 4 joint samples since the last one
 //   every 33.367 ms a CameraFrame rendered from the head camera (unless
 //                   rendering is off or a fault drops it), and a GroundTruth
@@ -41,6 +44,7 @@
 #include "hal/host/runtime.h"
 #include "hal/host/sim_loop.h"
 #include "tools/sim/camera.h"
+#include "tools/sim/legged.h"
 #include "tools/sim/robot_comm.h"
 #include "tools/sim/scenario.h"
 #include "tools/sim/walk_model.h"
@@ -65,12 +69,16 @@ struct SimOptions {
   std::string walkcal_dir;         // empty: HAKOBU_SHARED_DATA/ers7/walkcal if present, else built-in
   double supersample = 1.25;       // render resolution relative to 208x160 (one sample per pixel)
   bool scripted_console = true;    // add an object named Console that sends the request
+  bool legged = false;             // legged mode even if the scenario says kinematic (tools/sim/legged.h)
 };
 
 struct SimStats {
   std::uint64_t motion_frames = 0, camera_frames = 0, camera_dropped = 0, sensor_frames = 0;
   std::uint64_t contact_frames = 0;       // motion frames with robot-box contact
   double render_wall_s = 0, physics_wall_s = 0;
+  std::uint64_t fallen_frames = 0;        // legged mode: motion frames ending fallen (legged.h)
+  double first_fall_s = -1;               // when the body first fell (-1: never)
+  std::string first_fall;                 // and why
 };
 
 // Stands in for the Console object when no person is connected: sends the
@@ -129,12 +137,16 @@ class Simulation {
   host::SimLoop& loop() { return *loop_; }
   const WalkFit& walkFit() const { return walk_->fit(); }
   msg::GroundTruth truth() const;
+  // Legged mode: the free body the servos drive (nullptr in kinematic mode).
+  bool legged() const { return legged_ != nullptr; }
+  const LeggedBody* leggedBody() const { return legged_.get(); }
   PlanePose trueRobotPose() const { return pose_; }
   const Scenario& scenario() const { return scenario_; }
 
  private:
   class RecordingRuntime;
   void motionFrame(std::uint64_t now_us);
+  void leggedFrame(std::uint64_t now_us);
   void sensorFrame(std::uint64_t now_us);
   void cameraFrame(std::uint64_t now_us);
   void applyFault(const Fault& f);
@@ -146,6 +158,7 @@ class Simulation {
   std::unique_ptr<World> world_;
   std::unique_ptr<Camera> camera_;
   std::unique_ptr<WalkModel> walk_;
+  std::unique_ptr<LeggedBody> legged_;
   std::unique_ptr<RecordingRuntime> runtime_;
   std::unique_ptr<host::SimLoop> loop_;
   std::unique_ptr<ScriptedConsole> console_;
@@ -156,7 +169,8 @@ class Simulation {
   std::unique_ptr<log::LogWriter> writer_;
   std::unique_ptr<msg::CameraFrame> frame_;
   PlanePose pose_;
-  double joints_[ers7::kNumJoints] = {};
+  double joints_[ers7::kNumJoints] = {};     // commanded (legged: servo targets)
+  double measured_[ers7::kNumJoints] = {};   // legged: what the joints reached
   std::int32_t samples_[ers7::kFramesPerSensorMessage][ers7::kNumJoints] = {};
   std::uint32_t sample_count_ = 0, motion_frame_ = 0, camera_frame_ = 0;
   std::uint64_t first_sample_us_ = 0;

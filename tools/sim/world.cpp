@@ -82,6 +82,13 @@ void World::placeRobot(const PlanePose& ego, const double joints_rad[ers7::kNumJ
   }
 }
 
+void World::track(const PlanePose& ego, double height_mm, double pitch_rad, const double joints_rad[ers7::kNumJoints]) {
+  robot_ = ego;
+  body_height_mm_ = height_mm;
+  body_pitch_rad_ = pitch_rad;
+  for (int j = 0; j < ers7::kNumJoints; ++j) joints_[static_cast<std::size_t>(j)] = joints_rad[j];
+}
+
 void World::step() {
   // Joints follow their commands exactly in kinematic mode: restore them
   // after the step so contact forces do not bend the robot.

@@ -36,6 +36,9 @@ class World {
   // floor; the body stands on its paws at the height and pitch the leg
   // angles give.  Joint angles in ers7::Joint order (rad).
   void placeRobot(const PlanePose& ego, const double joints_rad[ers7::kNumJoints]);
+  // Legged mode: records where the physics put the robot (for robotPose(),
+  // bodyInWorld(), cameraInWorld(), joints()); the state is not touched.
+  void track(const PlanePose& ego, double height_mm, double pitch_rad, const double joints_rad[ers7::kNumJoints]);
   // Advances physics by one step (kPhysicsStepS).
   void step();
   double timeS() const { return d_->time; }
