@@ -69,8 +69,11 @@ struct CognitionCounters {
 // How the object treats the head and the legs at a view's exposure.
 struct ViewGating {
   // A view is merged only when the head's measured angles (the LineSet's,
-  // interpolated from the sensor frames at exposure) moved slower than this
-  // since the previous LineSet: a moving head smears the projection.
+  // from the sensor frames at exposure) moved slower than this since the
+  // previous LineSet.  Off by default (1000 rad/s): the commanded-look rule
+  // below already holds back the views of a head on its way, and a tighter
+  // speed gate dropped useful views in the corpus replay (length median
+  // 4.35 -> 6.38 mm at 0.25-1 rad/s).  Lower it for heads moved by others.
   float settled_head_rad_s = 1000.0f;
   // A planned look counts as done after this many LineSets with the
   // measured head within arrive_rad of the commanded angles and settled;
