@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <memory>
 
@@ -157,6 +158,79 @@ TEST(SimCamera, RenderedColoursSegmentWithTheRealColourTable) {
       }
     EXPECT_GE(hits, 8) << pr.what << " should be " << pr.cls << ": Y " << int(f.band(ers7::kBandY, v)[u]) << " Cb " << int(f.band(ers7::kBandCb, v)[u]) << " Cr " << int(f.band(ers7::kBandCr, v)[u]);
   }
+}
+
+// GIVEN the box with its tape lines close in front of the camera, no noise
+// WHEN a frame is captured
+// THEN the Y sub-bands carry the detail of the 416x320 sensor elements as the
+// ERS-7 does: Y_LH (bottom minus top) follows the vertical and Y_HL (right
+// minus left) the horizontal Y gradient, at a quarter of it for a ramp,
+// with the right sign; flat areas stay at 128; and 416x320 Y rebuilt with
+// Sony's formula (LL + LH + HL + HH and so on) averages back to Y_LL.
+TEST(SimCamera, HighPassSubBandsCarryTheSensorElementsDetail) {
+  WorldSpec spec = specFor(SimOptions().supersample);
+  spec.box.x_mm = 420;
+  spec.box.y_mm = 0;
+  spec.box.theta_rad = ers7::kPi;
+  World w(spec);
+  stand(w, -0.6, 0.0, 0.3);
+  Camera camera(w, CameraEffects::none(), 7, SimOptions().supersample);
+  static msg::CameraFrame f;
+  camera.capture(f, 0, 0);
+  auto Y = [&](int b, int x, int y) { return static_cast<double>(f.band(b, y)[x]); };
+  struct Fit { double sxy = 0, sxx = 0, syy = 0; int n = 0; } fit[2];   // 0: LH vs d/dy, 1: HL vs d/dx
+  int flat = 0, flat_off = 0;
+  for (int y = 2; y < ers7::kImageHeight - 3; ++y)
+    for (int x = 2; x < ers7::kImageWidth - 2; ++x) {
+      const double gy = (Y(ers7::kBandY, x, y + 1) - Y(ers7::kBandY, x, y - 1)) / 2;
+      const double gx = (Y(ers7::kBandY, x + 1, y) - Y(ers7::kBandY, x - 1, y)) / 2;
+      const double lh = Y(ers7::kBandYLH, x, y) - 128, hl = Y(ers7::kBandYHL, x, y) - 128;
+      if (std::abs(gy) > 4) { fit[0].sxy += gy * lh; fit[0].sxx += gy * gy; fit[0].syy += lh * lh; ++fit[0].n; }
+      if (std::abs(gx) > 4) { fit[1].sxy += gx * hl; fit[1].sxx += gx * gx; fit[1].syy += hl * hl; ++fit[1].n; }
+      bool quiet = true;
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) quiet = quiet && std::abs(Y(ers7::kBandY, x + dx, y + dy) - Y(ers7::kBandY, x, y)) <= 1;
+      if (quiet) {
+        ++flat;
+        for (int b : {ers7::kBandYLH, ers7::kBandYHL, ers7::kBandYHH}) flat_off += std::abs(Y(b, x, y) - 128) > 1;
+      }
+    }
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_GT(fit[k].n, 200) << "too few edges in view";
+    const double corr = fit[k].sxy / std::sqrt(fit[k].sxx * fit[k].syy + 1e-9), slope = fit[k].sxy / fit[k].sxx;
+    EXPECT_GT(corr, 0.6) << (k ? "Y_HL against d/dx" : "Y_LH against d/dy");
+    EXPECT_GT(slope, 0.1) << (k ? "Y_HL" : "Y_LH");
+    EXPECT_LT(slope, 0.4) << (k ? "Y_HL" : "Y_LH");
+  }
+  ASSERT_GT(flat, 2000);
+  EXPECT_LT(flat_off, flat / 50) << "sub-bands not flat where the picture is";
+  // Sony's reconstruction of the full-resolution Y.
+  int off = 0;
+  for (int y = 0; y < ers7::kImageHeight - 1; ++y)
+    for (int x = 0; x < ers7::kImageWidth; ++x) {
+      const int ll = f.band(ers7::kBandY, y)[x], lh = f.band(ers7::kBandYLH, y)[x] - 128,
+                hl = f.band(ers7::kBandYHL, y)[x] - 128, hh = f.band(ers7::kBandYHH, y)[x] - 128;
+      const int p11 = ll + lh + hl + hh, p01 = 2 * (ll + lh) - p11, p10 = 2 * (ll + hl) - p11, p00 = 2 * (ll + hh) - p11;
+      off += std::abs((p00 + p01 + p10 + p11) / 4.0 - ll) > 1.0;
+    }
+  EXPECT_EQ(off, 0);
+}
+
+// The last row carries the frame counter (ERS7.md): the row above repeated,
+// as in the recorded real frames, with the frame number in its first four
+// Y bytes (little-endian).
+TEST(SimCamera, LastRowCarriesTheFrameCounter) {
+  World w(specFor(1.0));
+  stand(w, -0.4, 0, 0);
+  Camera camera(w, CameraEffects(), 3, 1.0);
+  static msg::CameraFrame f;
+  camera.capture(f, 0x01020304u, 0);
+  const int last = ers7::kImageHeight - 1;
+  EXPECT_EQ(f.band(ers7::kBandY, last)[0], 0x04);
+  EXPECT_EQ(f.band(ers7::kBandY, last)[3], 0x01);
+  EXPECT_EQ(0, std::memcmp(f.band(ers7::kBandY, last) + 4, f.band(ers7::kBandY, last - 1) + 4, ers7::kRowStride - 4));
+  EXPECT_NE(0, std::memcmp(f.band(ers7::kBandY, last - 1), f.band(ers7::kBandY, last - 2), ers7::kRowStride))
+      << "the rows above are the picture (noise differs)";
 }
 
 TEST(SimCamera, SameSeedSameFrameOtherSeedOtherNoise) {

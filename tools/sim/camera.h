@@ -3,7 +3,11 @@
 // through the ERS-7's calibrated intrinsics and lens distortion, applies what
 // the real camera does (white balance and exposure, vignetting and colour
 // shift toward the corners, sensor noise) and writes a msg::CameraFrame in
-// the robot's band layout (Y, Cr, Cb, Y_LH, Y_HL, Y_HH per row).
+// the robot's band layout (Y, Cr, Cb, Y_LH, Y_HL, Y_HH per row).  The Y
+// sub-bands are real: each pixel's four sensor elements (the 416x320 grid)
+// are sampled from the render and combined as the ERS-7 does (Y_LL their
+// mean; LH, HL, HH their Haar differences / 4 + 128), so 416x320 Y can be
+// rebuilt from them.  The last row carries the frame counter (ERS7.md).
 #pragma once
 
 #include <cstdint>
@@ -15,12 +19,16 @@
 
 namespace hakobu::sim {
 
+// Defaults toward the real frames in ../shared/data/ers7/frames (docs/sim.md):
+// there carpet Y noise is 3-4 (texture included; 1.2 on a flat wall), chroma
+// 2.3-3.1; the carpet in a bottom corner is 0.72 as bright as at the bottom
+// middle, with Cb +13 and Cr +6 (the simulator stays milder: see docs/sim.md).
 struct CameraEffects {
-  double noise_y = 2.5;          // sensor noise, 1-sigma (Y levels)
-  double noise_c = 2.0;          // (chroma levels)
-  double vignetting = 0.35;      // fraction of brightness lost at the image corners
+  double noise_y = 2.5;          // sensor noise, 1-sigma (Y levels; each Y sub-band too)
+  double noise_c = 2.5;          // (chroma levels)
+  double vignetting = 0.45;      // fraction of brightness lost at the image corners
   double corner_cr = 6.0;        // chroma shift at the corners (levels)
-  double corner_cb = 10.0;
+  double corner_cb = 12.0;
   double exposure = 1.0;         // overall gain
   double wb_r = 1.0, wb_g = 1.0, wb_b = 1.0;   // white balance gains
   static CameraEffects none() {
@@ -58,6 +66,7 @@ class Camera {
   double remapCpuS() const { return remap_cpu_s_; }
 
  private:
+  void render();   // the scene into the read-back buffer
   struct Impl;
   std::unique_ptr<Impl> impl_;
   World& world_;

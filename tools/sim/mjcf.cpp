@@ -96,11 +96,15 @@ std::string makeMjcf(const WorldSpec& spec) {
     << "<visual>\n"
     << "<global offwidth=\"" << std::max(spec.render_width, 64) << "\" offheight=\""
     << std::max(spec.render_height, 64) << "\"/>\n"
-    << "<quality shadowsize=\"" << (spec.light.shadows ? spec.light.shadow_map_px : 0) << "\" offsamples=\"0\" numslices=\"12\" numstacks=\"6\" numquads=\"1\"/>\n"
-    << "<map znear=\"0.05\" zfar=\"14\" shadowclip=\"0.7\" shadowscale=\"0.6\"/>\n"
+    << "<quality shadowsize=\"" << (spec.light.shadows ? spec.light.shadow_map_px : 0) << "\" offsamples=\"0\" numslices=\"8\" numstacks=\"4\" numquads=\"1\"/>\n"
+    << "<map znear=\"0.05\" zfar=\"14\" shadowclip=\"" << num(spec.light.shadow_clip_m) << "\" shadowscale=\"0.6\"/>\n"
     << "<headlight active=\"0\" ambient=\"0 0 0\" diffuse=\"0 0 0\" specular=\"0 0 0\"/>\n"
     << "</visual>\n";
 
+  // Render cost on llvmpipe is mostly triangles: 8 slices per quadric (the
+  // limbs' outline at 208x160 does not need more), the floor one quad per
+  // 6 m (its third size is only the rendering grid; flat lighting needs no
+  // subdivision, shadows are per fragment).
   // Materials: matte everything.  (A textured carpet doubles the render
   // time on llvmpipe; the sensor noise gives the floor its grain.)
   x << "<asset>\n"
@@ -115,7 +119,7 @@ std::string makeMjcf(const WorldSpec& spec) {
     << "</default>\n";
 
   x << "<worldbody>\n"
-    << "<geom name=\"floor\" type=\"plane\" size=\"6 6 0.1\" rgba=\"" << rgba(spec.carpet) << "\" material=\"matte\" contype=\"1\" conaffinity=\"1\" "
+    << "<geom name=\"floor\" type=\"plane\" size=\"6 6 6\" rgba=\"" << rgba(spec.carpet) << "\" material=\"matte\" contype=\"1\" conaffinity=\"1\" "
        "friction=\"0.1 0.005 0.0001\"/>\n";
   // The room: walls 4 m away so the far view is not black.
   for (int i = 0; i < 4; ++i) {
@@ -130,6 +134,17 @@ std::string makeMjcf(const WorldSpec& spec) {
       << num(m.y_mm * kM) << " " << num(m.z_mm * kM) << "\" size=\"" << num(m.radius_mm * kM) << "\" rgba=\""
       << rgba(m.colour) << "\"/>\n";
   }
+
+  // The occluder (fault "occlude"): a person's leg, a mocap body parked
+  // below the floor until the fault stands it between the camera and the
+  // box (World::placeOccluder).  Seen, not felt: no contacts.
+  x << "<body name=\"occluder\" mocap=\"true\" pos=\"0 0 " << num(kOccluderParkedZ) << "\">\n"
+    << "<inertial pos=\"0 0 0.4\" mass=\"1\" diaginertia=\"0.01 0.01 0.01\"/>\n"
+    << "<geom name=\"occluder_leg\" class=\"visual\" type=\"capsule\" fromto=\"0 0 0.05 0 0 0.75\" size=\"0.055\" "
+       "rgba=\"0.34 0.31 0.27 1\"/>\n"
+    << "<geom name=\"occluder_shoe\" class=\"visual\" type=\"box\" pos=\"0.04 0 0.03\" size=\"0.12 0.05 0.03\" "
+       "rgba=\"0.12 0.1 0.09 1\"/>\n"
+    << "</body>\n";
 
   // ---- the robot -------------------------------------------------------
   double stance[12];

@@ -19,6 +19,9 @@ namespace hakobu::sim {
 // Physics step (s): 4 steps per 8 ms motion frame.
 constexpr double kPhysicsStepS = 0.002;
 
+// Where the occluder (a mocap body "occluder") waits, below the floor (m).
+constexpr double kOccluderParkedZ = -3.0;
+
 std::string makeMjcf(const WorldSpec& spec);
 
 }  // namespace hakobu::sim

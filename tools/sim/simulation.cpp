@@ -267,15 +267,6 @@ void Simulation::cameraFrame(std::uint64_t now_us) {
   }
   auto w0 = std::chrono::steady_clock::now();
   camera_->capture(*frame_, n, now_us);
-  if (now_us * 1e-6 < occluded_until_s_) {
-    // Something in front of the lens: a dark, unsaturated blur over most of the view.
-    for (int y = 8; y < ers7::kImageHeight - 8; ++y)
-      for (int x = 20; x < ers7::kImageWidth - 20; ++x) {
-        frame_->band(ers7::kBandY, y)[x] = 40;
-        frame_->band(ers7::kBandCr, y)[x] = 130;
-        frame_->band(ers7::kBandCb, y)[x] = 126;
-      }
-  }
   stats_.render_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   ++stats_.camera_frames;
   if (writer_ && (options_.log_frames_every <= 1 || n % static_cast<std::uint32_t>(options_.log_frames_every) == 0))
@@ -306,9 +297,23 @@ void Simulation::applyFault(const Fault& f) {
       pose_.theta_rad += f.dtheta_rad;
       break;
     }
-    case Fault::kOcclude:
+    case Fault::kOcclude: {
+      // A person's leg steps between the camera and the box (real geometry:
+      // lines are cut and their ends occluded), and away after duration_s.
       occluded_until_s_ = f.at_s + f.duration_s;
+      const Eigen::Vector3d cam = world_->cameraInWorld().translation();
+      const PlanePose box = world_->boxPose();
+      double dx = box.x_mm - cam.x(), dy = box.y_mm - cam.y();
+      const double d = std::hypot(dx, dy);
+      if (d < 1.0) { dx = std::cos(pose_.theta_rad); dy = std::sin(pose_.theta_rad); }
+      else { dx /= d; dy /= d; }
+      // Nearer the box than the lens (it cuts the lines rather than hide the
+      // view), at least 250 mm from the lens, 150 mm short of the box centre.
+      const double at = std::max(250.0, std::min(0.6 * d, d - 150.0));
+      world_->placeOccluder(cam.x() + at * dx, cam.y() + at * dy);
+      loop_->at(static_cast<std::uint64_t>(occluded_until_s_ * 1e6), [this](std::uint64_t) { world_->parkOccluder(); });
       break;
+    }
     case Fault::kFrameDrops:
       break;
   }

@@ -26,6 +26,8 @@ World::World(const WorldSpec& spec) : spec_(spec), xml_(makeMjcf(spec)) {
   box_body_ = mj_name2id(m_, mjOBJ_BODY, "box");
   cam_id_ = mj_name2id(m_, mjOBJ_CAMERA, "head_cam");
   mocap_ = m_->body_mocapid[torso_];
+  int occluder = mj_name2id(m_, mjOBJ_BODY, "occluder");
+  if (occluder >= 0) occluder_mocap_ = m_->body_mocapid[occluder];
   if (box_body_ >= 0) {
     int j = mj_name2id(m_, mjOBJ_JOINT, "box_free");
     box_qpos_ = m_->jnt_qposadr[j];
@@ -99,6 +101,22 @@ void World::step() {
       d_->qvel[joint_qvel_[j]] = 0.0;
     }
   }
+}
+
+void World::placeOccluder(double x_mm, double y_mm) {
+  if (occluder_mocap_ < 0) return;
+  double* p = d_->mocap_pos + 3 * occluder_mocap_;
+  p[0] = x_mm * 0.001;
+  p[1] = y_mm * 0.001;
+  p[2] = 0.0;
+}
+
+void World::parkOccluder() {
+  if (occluder_mocap_ < 0) return;
+  double* p = d_->mocap_pos + 3 * occluder_mocap_;
+  p[0] = 0.0;
+  p[1] = 0.0;
+  p[2] = kOccluderParkedZ;
 }
 
 PlanePose World::boxPose() const {

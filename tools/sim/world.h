@@ -39,6 +39,10 @@ class World {
   // Legged mode: records where the physics put the robot (for robotPose(),
   // bodyInWorld(), cameraInWorld(), joints()); the state is not touched.
   void track(const PlanePose& ego, double height_mm, double pitch_rad, const double joints_rad[ers7::kNumJoints]);
+  // The occluder (fault "occlude"): a leg standing on the floor at (x, y)
+  // in the world (mm), or parked below the floor out of sight.
+  void placeOccluder(double x_mm, double y_mm);
+  void parkOccluder();
   // Advances physics by one step (kPhysicsStepS).
   void step();
   double timeS() const { return d_->time; }
@@ -66,6 +70,7 @@ class World {
   std::string xml_;
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
+  int occluder_mocap_ = -1;
   int torso_ = -1, box_body_ = -1, box_qpos_ = -1, box_qvel_ = -1, cam_id_ = -1, mocap_ = -1;
   int joint_qpos_[ers7::kNumJoints] = {};
   int joint_qvel_[ers7::kNumJoints] = {};

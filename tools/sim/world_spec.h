@@ -51,7 +51,12 @@ struct Lighting {
   double sun_intensity = 0.65;
   double ambient = 0.35;
   bool shadows = true;
-  int shadow_map_px = 512;          // shadow map size (render time grows with it)
+  // The sun's shadow map covers +-shadow_clip_m around the robot (the light
+  // follows it): the robot, its shadow and a box it touches.  A tight
+  // frustum lets a small map keep the detail (256 px over 0.9 m: 3.5 mm
+  // per texel, about one image pixel on a box top 0.7 m away).
+  int shadow_map_px = 256;          // shadow map size (render time grows with it)
+  double shadow_clip_m = 0.45;
 };
 
 struct WorldSpec {
