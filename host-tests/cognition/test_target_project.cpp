@@ -103,6 +103,8 @@ struct Scene {
   float look_x, look_y;   // where the head looks (egocentric, on the top)
   bool whole;             // the whole box top is in the image
 };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const Scene& c, std::ostream* os) { *os << "box at (" << c.cx << ", " << c.cy << ") heading " << c.heading << ", " << c.length << " x " << c.width << (c.whole ? ", whole" : ", partly seen"); }
 
 const Scene kScenes[] = {
     {600, 0, 3.1416f, 250, 120, 600, 0, true},

@@ -55,6 +55,8 @@ struct BadCase {
   const char* text;
   const char* expect;   // substring of the error
 };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class TargetSpecBad : public ::testing::TestWithParam<BadCase> {};
 

@@ -63,6 +63,8 @@ struct BadLine {
   const char* line;
   const char* message_part;
 };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const BadLine& c, std::ostream* os) { *os << ::testing::PrintToString(c.line); }
 
 class ConnectCfgBadLine : public ::testing::TestWithParam<BadLine> {};
 

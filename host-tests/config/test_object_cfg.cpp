@@ -51,6 +51,8 @@ struct BadLine {
   const char* line;
   const char* message_part;
 };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const BadLine& c, std::ostream* os) { *os << ::testing::PrintToString(c.line); }
 class ObjectCfgBadLine : public ::testing::TestWithParam<BadLine> {};
 
 TEST_P(ObjectCfgBadLine, IsReportedWithItsLine) {

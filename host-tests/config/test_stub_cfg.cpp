@@ -63,6 +63,8 @@ struct Case {
   const char* to;     // ... by this
   const char* expected;   // one error, exactly
 };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const Case& c, std::ostream* os) { *os << ::testing::PrintToString(c.from) << " -> " << ::testing::PrintToString(c.to); }
 class StubCfgBad : public ::testing::TestWithParam<Case> {};
 
 TEST_P(StubCfgBad, GivesOneErrorWithFileAndLine) {

@@ -37,6 +37,8 @@ struct EditCase {
   std::string bytes;
   std::vector<std::string> lines;
 };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const EditCase& c, std::ostream* os) { *os << c.name; }
 
 class LineEditorTable : public ::testing::TestWithParam<EditCase> {};
 

@@ -145,6 +145,8 @@ TEST(CameraModel, ForLayerScalesWithTheImage) {
 }
 
 struct HeadCase { const char* what; ctl::HeadAngles head; double plane_z; };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const HeadCase& c, std::ostream* os) { *os << c.what; }
 class PlaneRoundTrip : public ::testing::TestWithParam<HeadCase> {};
 
 // A plane point seen in the image projects back onto itself within 0.01 mm,

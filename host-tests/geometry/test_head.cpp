@@ -39,6 +39,8 @@ TEST(HeadFk, ZeroAnglesHandComputed) {
 //   pan a:  about body z through x = 67.5; camera 81.06 ahead of it.
 //   nod a:  about body y through (67.5, 0, 99.5); camera at (81.06, -14.6).
 struct OneJointCase { int joint; double angle; };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const OneJointCase& c, std::ostream* os) { *os << "joint " << c.joint << " at " << c.angle << " rad"; }
 class HeadFkOneJoint : public ::testing::TestWithParam<OneJointCase> {};
 
 TEST_P(HeadFkOneJoint, MatchesHandComputedRotation) {
@@ -150,6 +152,8 @@ double bruteForceBest(const Eigen::Vector3d& p) {
 }
 
 struct UnreachableCase { const char* what; Eigen::Vector3d p; HeadIkStatus status; };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const UnreachableCase& c, std::ostream* os) { *os << c.what; }
 class HeadUnreachable : public ::testing::TestWithParam<UnreachableCase> {};
 
 TEST_P(HeadUnreachable, ReportedWithNearestReachablePose) {

@@ -145,6 +145,8 @@ double bruteForceNearest(Leg leg, const Eigen::Vector3d& p) {
 }
 
 struct UnreachableLeg { const char* what; int leg; Eigen::Vector3d p; LegIkStatus status; };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const UnreachableLeg& c, std::ostream* os) { *os << c.what; }
 class LegUnreachable : public ::testing::TestWithParam<UnreachableLeg> {};
 
 TEST_P(LegUnreachable, ReportedWithNearestReachablePose) {
@@ -210,6 +212,8 @@ void expectOnGround(const BodyPosture& p) {
 }
 
 struct PostureCase { const char* what; LegAngles lf, rf, lr, rr; int pitch_sign, roll_sign; };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const PostureCase& c, std::ostream* os) { *os << c.what; }
 class PostureTable : public ::testing::TestWithParam<PostureCase> {};
 
 TEST_P(PostureTable, SignsAndGroundContact) {

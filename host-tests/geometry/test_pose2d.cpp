@@ -14,6 +14,8 @@ using hakobu::ers7::kPi;
 namespace {
 
 struct AngleCase { double in, expected; };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const AngleCase& c, std::ostream* os) { *os << "normalizeAngle(" << c.in << ") = " << c.expected; }
 
 class NormalizeAngle : public ::testing::TestWithParam<AngleCase> {};
 

@@ -92,6 +92,8 @@ struct KindCase {
   Pose2D expect;
   double expect_turn;   // total signed rotation (rad), NAN to skip
 };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const KindCase& c, std::ostream* os) { *os << c.name; }
 
 class EachKind : public ::testing::TestWithParam<KindCase> {};
 

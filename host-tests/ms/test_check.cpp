@@ -59,6 +59,8 @@ struct Fault {
   unsigned line;          // expected line (0: whole file)
   const char* says;
 };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const Fault& c, std::ostream* os) { *os << c.name; }
 
 class CheckFault : public CheckTest, public ::testing::WithParamInterface<Fault> {};
 

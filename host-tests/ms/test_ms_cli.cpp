@@ -139,5 +139,25 @@ TEST(MakeMs, BadNetworkSettingsStopIt) {
       << readFile(d / "log");
 }
 
+// Option errors name the option and what it needs; nothing is written.
+TEST(MsCli, BadOptionsAreNamed) {
+  Ran r = hakobu({"ms", "image", "--size", "big", "/tmp/hakobu_ms_cli_never.img"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("hakobu ms image: --size needs a whole number from 1 to 1048576, not 'big'"),
+            std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists("/tmp/hakobu_ms_cli_never.img"));
+  r = hakobu({"ms", "check", "--capacity"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("hakobu ms check: --capacity needs a value"), std::string::npos) << r.out;
+  r = hakobu({"ms", "flash", "--to", "/tmp/x", "--fast"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("hakobu ms flash: unknown option '--fast'"), std::string::npos) << r.out;
+  r = hakobu({"ms", "wlan", "--out", "/tmp/hakobu_ms_cli_never.txt", "ESSID"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("'ESSID' is not a setting (KEY=VALUE)"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists("/tmp/hakobu_ms_cli_never.txt"));
+}
+
 }  // namespace
 }  // namespace hakobu::ms
+

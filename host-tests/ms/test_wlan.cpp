@@ -45,6 +45,8 @@ struct Bad {
   unsigned line;        // expected line of the first error
   const char* says;     // part of its message
 };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const Bad& c, std::ostream* os) { *os << ::testing::PrintToString(c.text) << " (error on line " << c.line << ")"; }
 
 class WlanBad : public ::testing::TestWithParam<Bad> {};
 

@@ -89,6 +89,8 @@ struct Refusal {
   const char* bad_line;   // appended as line 5
   const char* expected;   // the one error
 };
+// Readable test parameters (gtest prints unknown structs as raw bytes).
+static void PrintTo(const Refusal& c, std::ostream* os) { *os << "bad line " << ::testing::PrintToString(c.bad_line); }
 class WiringRefusal : public ::testing::TestWithParam<Refusal> {};
 
 TEST_P(WiringRefusal, RefusesTheWholeFileWithFileAndLine) {

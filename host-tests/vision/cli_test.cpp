@@ -90,3 +90,31 @@ TEST(VisionCli, SegmentWritesColImageAndCalibrateLearnsItBack) {
                         "/tmp/hakobu_vision_cal.col"})
     std::remove(f);
 }
+
+// Calibrate's option errors name the option; no table is written.
+TEST(VisionCli, CalibrateOptionErrorsNameTheOption) {
+  int st = 0;
+  std::remove("/tmp/hakobu_vision_never.tm");
+  std::string out = run("calibrate --col x.col --out-tm /tmp/hakobu_vision_never.tm --holdout every", st);
+  EXPECT_NE(st, 0);
+  EXPECT_NE(out.find("hakobu calibrate: --holdout needs a whole number from 0 to 1000000, not 'every'"),
+            std::string::npos) << out;
+  out = run("calibrate --col x.col --out-tm /tmp/hakobu_vision_never.tm --samples s.txt --fill 17", st);
+  EXPECT_NE(st, 0);
+  EXPECT_NE(out.find("--fill needs a whole number from 0 to 16, not '17'"), std::string::npos) << out;
+  out = run("calibrate --col x.col --out-tm /tmp/hakobu_vision_never.tm --samples s.txt --holdout 1", st);
+  EXPECT_NE(st, 0);
+  EXPECT_NE(out.find("--holdout must be 0 (none) or at least 2, not 1"), std::string::npos) << out;
+  out = run("calibrate --col x.col --out-tm /tmp/hakobu_vision_never.tm --labels", st);
+  EXPECT_NE(st, 0);
+  EXPECT_NE(out.find("hakobu calibrate: --labels needs a value"), std::string::npos) << out;
+  out = run("calibrate --col x.col --out-tm /tmp/hakobu_vision_never.tm --lables l.png", st);
+  EXPECT_NE(st, 0);
+  EXPECT_NE(out.find("hakobu calibrate: unknown option '--lables'"), std::string::npos) << out;
+  out = run("calibrate --col x.col --out-tm /tmp/hakobu_vision_never.tm --frame a.png --frame b.png --labels c.png", st);
+  EXPECT_NE(st, 0);
+  EXPECT_NE(out.find("2 --frame but 1 --labels"), std::string::npos) << out;
+  std::FILE* f = std::fopen("/tmp/hakobu_vision_never.tm", "rb");
+  EXPECT_EQ(f, nullptr) << "a refused calibration wrote a table";
+  if (f) std::fclose(f);
+}
