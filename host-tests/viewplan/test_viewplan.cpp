@@ -112,3 +112,7 @@ TEST(ViewPlanning, MergesOnlyViewsWhoseHeadAnglesAreThoseAtExposure) {
 }
 
 }  // namespace
+
+// The simulator renders through OSMesa, whose own allocations outlive the
+// test (as in host-tests/sim/test_camera.cpp).
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa\n"; }
