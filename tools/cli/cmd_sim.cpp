@@ -40,6 +40,8 @@ void usage() {
       "  --realtime      pace to the wall clock (default: as fast as possible)\n"
       "  --no-render     no camera frames (physics and timing only)\n"
       "  --no-shadows    the sun casts no shadows (renders about twice as fast)\n"
+      "  --legged        legged mode: the effector commands drive the legs' servos and the\n"
+      "                  body walks on its paws (also \"locomotion\": \"legged\" in a scenario)\n"
       "  --seed S        noise seed (default 1): same seed, same run, same log\n"
       "  --duration S    simulated seconds (default: the scenario's)\n");
 }
@@ -71,6 +73,7 @@ static int runSim(int argc, char** argv) {
     else if (a == "--realtime") o.realtime = true;
     else if (a == "--no-render") o.render = false;
     else if (a == "--no-shadows") no_shadows = true;
+    else if (a == "--legged") o.legged = true;
     else if (a == "--console") console_spec = value("--console");
     else if (a == "--seed") o.seed = std::strtoull(value("--seed").c_str(), nullptr, 10);
     else if (a == "--duration") duration = std::atof(value("--duration").c_str());
