@@ -95,9 +95,10 @@ TEST(SimLegged, StandsStillOnItsFourPaws) {
 }
 
 TEST(SimLegged, SensorFramesReportTheSimulatedJoints) {
-  Simulation s(emptyFloor(), headless());
+  // The objects outlive the simulation (it stops and destroys them).
   WalkDriver d;
   SensorTap tap;
+  Simulation s(emptyFloor(), headless());
   s.add(d);
   s.add(tap);
   wireWalkDriver(s);
@@ -132,8 +133,8 @@ TEST(SimLegged, SensorFramesReportTheSimulatedJoints) {
 }
 
 TEST(SimLegged, RandomWalkWithoutAFall) {
-  Simulation s(emptyFloor(), headless(7));
   WalkDriver d;
+  Simulation s(emptyFloor(), headless(7));
   s.add(d);
   wireWalkDriver(s);
   s.start();
