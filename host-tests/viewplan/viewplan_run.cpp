@@ -354,7 +354,8 @@ Start randomStart(std::uint64_t seed, int kind) {
       s.box_x_mm = uni(380, 460);
       s.box_y_mm = uni(-60, 60);
       s.box_theta_deg = uni(-15, 15) + (uni(0, 1) < 0.5 ? 180 : 0);
-      s.head_deg[0] = -45;
+      s.head_deg[0] = 0;   // a tilted neck lowers the camera to the box top
+      s.head_deg[2] = -15;
       break;
     }
     default: {   // off to one side near the pan limit
