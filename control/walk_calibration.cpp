@@ -37,6 +37,8 @@ std::uint8_t walkCalMeasuredAxes(const char* file_name) {
   if (len < 2) return 0;
   const char a = base[len - 2], b = base[len - 1];
   const std::uint8_t F = axisBit(kAxisForward), S = axisBit(kAxisStrafe), T = axisBit(kAxisTurn);
+  // "...fsr": every axis measured (hakobu walk measure --legged writes such tables).
+  if (len >= 3 && base[len - 3] == 'f' && a == 's' && b == 'r') return F | S | T;
   if ((a == 'f' || a == 'b') && b == 's') return F | S;   // forward/backward + strafe
   if ((a == 'f' || a == 'b') && b == 'r') return F | T;   // forward/backward + rotate
   if (a == 's' && b == 'r') return S | T;                 // strafe + rotate

@@ -35,7 +35,8 @@ struct WalkCalError {
 };
 
 // Axes a walkcal file measured, from its name (".../final3fs.txt" -> forward
-// and strafe); 0 when the name says nothing known.
+// and strafe, "...fsr.txt" -> all three, as hakobu walk measure --legged
+// writes); 0 when the name says nothing known.
 std::uint8_t walkCalMeasuredAxes(const char* file_name);
 
 // Parses one walkcal file's text: 6 numbers per non-empty line.  Appends up

@@ -52,6 +52,7 @@ TEST(WalkCalibration, MeasuredAxesComeFromTheFileName) {
   EXPECT_EQ(walkCalMeasuredAxes("final3fr.txt"), F | T);
   EXPECT_EQ(walkCalMeasuredAxes("final3br.txt"), F | T);
   EXPECT_EQ(walkCalMeasuredAxes("final3sr.txt"), S | T);
+  EXPECT_EQ(walkCalMeasuredAxes("build/bench/legged3fsr.txt"), F | S | T);   // hakobu walk measure --legged
   EXPECT_EQ(walkCalMeasuredAxes("final3rr.txt"), T);
   EXPECT_EQ(walkCalMeasuredAxes("final3xx.txt"), 0);
 }

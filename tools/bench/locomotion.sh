@@ -4,7 +4,7 @@
 # commanded-versus-achieved table with the envelope sweep (joint speed use,
 # clipping), the walk engine in the simulator's legged mode (commanded
 # versus achieved from the simulated body, as ratios; the calibration table
-# build/bench/legged-walkcal.txt) and the legged mode's simulation speed
+# build/bench/legged3fsr.txt) and the legged mode's simulation speed
 # beside the kinematic mode's.  Writes build/bench/locomotion.json.
 # Usage: tools/bench/locomotion.sh BUILD_DIR MIPS_DIR
 set -uo pipefail
@@ -32,7 +32,7 @@ echo "--- hakobu walk table --locus rectangle"
 echo
 echo "--- hakobu walk measure --legged (the walk engine in the simulator's legged mode)"
 # Exit 3 means some command missed the 20 % target: a figure, not a failure.
-"$bin" walk measure --legged --out build/bench/legged-walkcal.txt --json-out build/bench/locomotion-legged.json
+"$bin" walk measure --legged --out build/bench/legged3fsr.txt --json-out build/bench/locomotion-legged.json
 rc=$?
 if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then status=1; fi
 echo
