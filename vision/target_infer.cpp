@@ -25,27 +25,81 @@ Vec2 unit(Vec2 v) {
   return n > 0 ? (1.0f / n) * v : Vec2{1, 0};
 }
 
+// The segments of one colour that lie on one line: the longest one, and
+// every other whose two ends both lie near its axis (within the ends' own
+// uncertainty: far away, a short piece's direction on the plane is mostly
+// noise, so its angle is not asked).  The line's direction is then fitted
+// through all the members' ends (weighted by 1/sigma^2), and its ends are the
+// outermost member ends along it.
 bool fuse(const PlaneLine* segs, int n, const InferParams& prm, Line* out) {
+  // The best segment is the one most precisely measured (length over its
+  // ends' uncertainty), not the longest on the plane: a stray blob of the
+  // colour near the horizon projects long but vague.
   int best = -1;
-  float best_len = 0;
+  float best_score = 0;
   for (int i = 0; i < n; ++i) {
     const float l = norm(segs[i].b - segs[i].a);
-    if (l >= prm.min_line_mm && l > best_len) { best = i; best_len = l; }
+    if (l < prm.min_line_mm) continue;
+    if (std::fmin(segs[i].sigma_a_mm, segs[i].sigma_b_mm) > prm.max_sigma_mm) continue;
+    const float score = l / (1.0f + segs[i].sigma_a_mm + segs[i].sigma_b_mm);
+    if (score > best_score) { best = i; best_score = score; }
   }
   if (best < 0) return false;
   const PlaneLine& s = segs[best];
-  const Vec2 d = unit(s.b - s.a);
+  Vec2 d = unit(s.b - s.a);
   const Vec2 o = s.a;
-  End lo{s.a, s.valid_a, s.sigma_a_mm}, hi{s.b, s.valid_b, s.sigma_b_mm};
-  float tlo = 0, thi = best_len;
+  bool member[PlaneView::kMaxPerRole] = {};
+  member[best] = true;
+  int members = 1;
   const float max_cross = std::sin(prm.collinear_angle_rad);
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n && i < static_cast<int>(PlaneView::kMaxPerRole); ++i) {
     if (i == best) continue;
     const PlaneLine& q = segs[i];
     const float l = norm(q.b - q.a);
     if (l < prm.min_line_mm) continue;
-    if (std::fabs(cross(d, unit(q.b - q.a))) > max_cross) continue;
-    if (std::fabs(cross(d, 0.5f * (q.a + q.b) - o)) > prm.collinear_offset_mm) continue;
+    if (std::fmin(q.sigma_a_mm, q.sigma_b_mm) > prm.max_sigma_mm) continue;
+    const float off_a = std::fabs(cross(d, q.a - o)), off_b = std::fabs(cross(d, q.b - o));
+    const float tol_a = std::fmax(prm.collinear_offset_mm, 2.0f * q.sigma_a_mm);
+    const float tol_b = std::fmax(prm.collinear_offset_mm, 2.0f * q.sigma_b_mm);
+    if (off_a > tol_a || off_b > tol_b) continue;
+    // A long piece must also be parallel (a short one's angle is noise).
+    const float sig = std::fmax(q.sigma_a_mm, q.sigma_b_mm);
+    if (l > 4.0f * sig && std::fabs(cross(d, unit(q.b - q.a))) > max_cross) continue;
+    member[i] = true;
+    ++members;
+  }
+  if (members > 1) {
+    // Weighted principal axis of the members' ends.
+    float sw = 0;
+    Vec2 m{0, 0};
+    for (int i = 0; i < n; ++i) {
+      if (!member[i]) continue;
+      const float wa = 1.0f / std::fmax(1.0f, segs[i].sigma_a_mm * segs[i].sigma_a_mm);
+      const float wb = 1.0f / std::fmax(1.0f, segs[i].sigma_b_mm * segs[i].sigma_b_mm);
+      m = m + wa * segs[i].a + wb * segs[i].b;
+      sw += wa + wb;
+    }
+    m = (1.0f / sw) * m;
+    float sxx = 0, sxy = 0, syy = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!member[i]) continue;
+      const float wa = 1.0f / std::fmax(1.0f, segs[i].sigma_a_mm * segs[i].sigma_a_mm);
+      const float wb = 1.0f / std::fmax(1.0f, segs[i].sigma_b_mm * segs[i].sigma_b_mm);
+      const Vec2 pa = segs[i].a - m, pb = segs[i].b - m;
+      sxx += wa * pa.x * pa.x + wb * pb.x * pb.x;
+      sxy += wa * pa.x * pa.y + wb * pb.x * pb.y;
+      syy += wa * pa.y * pa.y + wb * pb.y * pb.y;
+    }
+    const float ang = 0.5f * std::atan2(2 * sxy, sxx - syy);
+    Vec2 fit = unitFromAngle(ang);
+    if (dot(fit, d) < 0) fit = -1.0f * fit;
+    d = fit;
+  }
+  End lo{s.a, s.valid_a, s.sigma_a_mm}, hi{s.b, s.valid_b, s.sigma_b_mm};
+  float tlo = dot(s.a - o, d), thi = dot(s.b - o, d);
+  for (int i = 0; i < n; ++i) {
+    if (!member[i] || i == best) continue;
+    const PlaneLine& q = segs[i];
     const End ends[2] = {{q.a, q.valid_a, q.sigma_a_mm}, {q.b, q.valid_b, q.sigma_b_mm}};
     for (const End& e : ends) {
       const float t = dot(e.p - o, d);
@@ -53,6 +107,7 @@ bool fuse(const PlaneLine* segs, int n, const InferParams& prm, Line* out) {
       if (t > thi) { thi = t; hi = e; }
     }
   }
+  // Both ends on the fitted axis (the line's own position across is kept).
   out->seen = true;
   out->a = lo;
   out->b = hi;
@@ -136,8 +191,12 @@ bool inferTarget(const PlaneView& view, const TargetSpec& spec, const InferParam
   // sign of the box's +x along n0.
   Vec2 u;
   if (F.seen && B.seen) {
+    // Each line's direction weighted by its precision (length^2 over the
+    // ends' variances).
     const Vec2 db = dot(F.dir, B.dir) >= 0 ? B.dir : -1.0f * B.dir;
-    u = unit(F.len * F.dir + B.len * db);
+    const float wf = F.len * F.len / std::fmax(1.0f, F.a.sigma * F.a.sigma + F.b.sigma * F.b.sigma);
+    const float wb = B.len * B.len / std::fmax(1.0f, B.a.sigma * B.a.sigma + B.b.sigma * B.b.sigma);
+    u = unit(wf * F.dir + wb * db);
   } else {
     u = F.seen ? F.dir : B.dir;
   }
@@ -149,14 +208,29 @@ bool inferTarget(const PlaneView& view, const TargetSpec& spec, const InferParam
   Vec2 ipt[2];
   const float tol = spec.tape_width_mm;
   for (int k = 0; k < 2; ++k) {
-    const Line& L = k == 0 ? F : B;
+    Line& L = k == 0 ? F : B;
     if (!L.seen || !S.seen) continue;
     float t = 0;
     if (!intersect(L, S, tol, prm.min_crossing_rad, &ipt[k], &t)) continue;
     has_int[k] = true;
     // Step 3: the right end.
     const float da = std::fabs(t), db = std::fabs(L.len - t);
-    if (L.a.valid != L.b.valid) {
+    // The tape goes on past the side line (the layout has no line end at
+    // the intersection): an end seen there was cut by the side line's tape,
+    // however it looked in the image.  The end beyond is the right end, so
+    // the cut end is on the right - unless what was seen is the short right
+    // piece alone: only a hint.
+    const float cut = 0.5f * spec.tape_width_mm + prm.cut_margin_mm;
+    const bool a_cut = da < cut, b_cut = db < cut;
+    if (a_cut || b_cut) {
+      if (a_cut) L.a.valid = false;
+      if (b_cut) L.b.valid = false;
+      if (a_cut != b_cut) {
+        const End& right = a_cut ? L.a : L.b;
+        const End& left = a_cut ? L.b : L.a;
+        votes[nv++] = {signFromEnds(left.p, right.p, n0), false, kCueIntersectionEnd};
+      }
+    } else if (L.a.valid != L.b.valid) {
       const bool right_is_a = L.a.valid;
       const float dv = right_is_a ? da : db, dc = right_is_a ? db : da;
       const End& right = right_is_a ? L.a : L.b;

@@ -36,6 +36,8 @@ struct InferParams {
   float min_separation_mm = 15;       // lines closer than this do not decide step 5
   float min_crossing_rad = 0.8f;      // the side line must cross a line at least this steeply
   float min_line_mm = 10;             // shorter segments are ignored
+  float max_sigma_mm = 60;            // a segment whose ends are both vaguer than this (1 sigma) is ignored
+  float cut_margin_mm = 8;            // an end within half a tape width and this of the intersection was cut by the side line
 };
 
 // Infers the box seen in `view` (egocentric plane points).  Returns false

@@ -18,6 +18,23 @@ void swapPoints(Feature* p, FeatureId a, FeatureId b) {
 bool isLeft(FeatureId id) { return id == kFrontLeft || id == kBackLeft; }
 bool isRight(FeatureId id) { return id == kFrontRight || id == kBackRight; }
 
+// How much a view's heading is worth: 1/sigma^2 of its lines' directions
+// (length^2 over the ends' variances, summed over the front and back
+// lines).  A cut end still lies on its line, so it counts too.
+float headingWeight(const TargetEstimate& v) {
+  float w = 0;
+  const FeatureId ends[2][2] = {{kFrontLeft, kFrontRight}, {kBackLeft, kBackRight}};
+  for (const auto& e : ends) {
+    const Feature& l = v.points[e[0]];
+    const Feature& r = v.points[e[1]];
+    if (!l.seen || !r.seen) continue;
+    const Vec2 d = l.p - r.p;
+    const float s2 = l.sigma_mm * l.sigma_mm + r.sigma_mm * r.sigma_mm;
+    w += dot(d, d) / std::fmax(s2, 1.0f);
+  }
+  return w > 0 ? w : 1e-3f;
+}
+
 }  // namespace
 
 const char* mergeResultName(MergeResult r) {
@@ -72,7 +89,7 @@ void TargetTracker::start(const TargetEstimate& v) {
       acc_[i].swp = w * f.p;
     }
   }
-  const float w = v.line_mm[0] + v.line_mm[1] + 1.0f;
+  const float w = headingWeight(v);
   heading_c_ = w * std::cos(v.heading_rad);
   heading_s_ = w * std::sin(v.heading_rad);
   resolved_views_ = v.orientation == OrientationState::kResolved;
@@ -209,7 +226,7 @@ MergeResult TargetTracker::merge(const TargetEstimate& view_ego, const control::
   for (int i = 0; i < kNumFeatures; ++i) {
     if (v.points[i].seen) mergePoint(static_cast<FeatureId>(i), v.points[i]);
   }
-  const float w = v.line_mm[0] + v.line_mm[1] + 1.0f;
+  const float w = headingWeight(v);
   heading_c_ += w * std::cos(v.heading_rad);
   heading_s_ += w * std::sin(v.heading_rad);
   if (v_res) resolved_views_ = true;
@@ -221,12 +238,13 @@ MergeResult TargetTracker::merge(const TargetEstimate& view_ego, const control::
 
 void TargetTracker::finish() {
   Feature* P = model_.points;
-  // Heading: from the merged lines where they are long enough, else the
-  // weighted mean of the views' headings.
+  // Heading for the outline: from the merged lines where both their ends
+  // are real and averaged (long enough), else the views' headings weighted
+  // by their precision.
   float heading = std::atan2(heading_s_, heading_c_);
   Vec2 yv{0, 0};
-  if (P[kFrontLeft].seen && P[kFrontRight].seen) yv = yv + (P[kFrontLeft].p - P[kFrontRight].p);
-  if (P[kBackLeft].seen && P[kBackRight].seen) yv = yv + (P[kBackLeft].p - P[kBackRight].p);
+  if (P[kFrontLeft].valid && P[kFrontRight].valid) yv = yv + (P[kFrontLeft].p - P[kFrontRight].p);
+  if (P[kBackLeft].valid && P[kBackRight].valid) yv = yv + (P[kBackLeft].p - P[kBackRight].p);
   if (norm(yv) > 40) {
     const float h = std::atan2(-yv.x, yv.y);   // x = rot(-90) y
     if (std::fabs(normalizeAngle(h - heading)) < 0.5f) heading = h;
@@ -278,6 +296,11 @@ void TargetTracker::finish() {
   model_.line_mm[1] = b_seen ? norm(P[kBackLeft].p - P[kBackRight].p) : 0;
   model_.present = true;
   deriveOutline(spec_, 0, 0, &model_);
+  // The outline is measured along the merged lines; the orientation is the
+  // views' (ends averaged from different head poses carry the projection's
+  // pose-dependent errors into the direction between them); recomputed,
+  // as a flip above turned the sums.
+  model_.heading_rad = std::atan2(heading_s_, heading_c_);
 }
 
 }  // namespace hakobu::vision

@@ -5,8 +5,21 @@
 #include "control/frames.h"
 #include "control/head_kinematics.h"
 #include "control/leg_kinematics.h"
+#include "hal/ers7/robot.h"
 
 namespace hakobu::vision {
+
+namespace {
+
+constexpr double kBorderStripPx = 4;    // the strip along the image border scraps live in
+constexpr double kShortScrapPx = 20;    // ... and how short a scrap with no real end is
+
+bool nearBorder(const Eigen::Vector2d& p) {
+  return p.x() < kBorderStripPx || p.y() < kBorderStripPx || p.x() > ers7::kImageWidth - kBorderStripPx ||
+         p.y() > ers7::kImageHeight - kBorderStripPx;
+}
+
+}  // namespace
 
 Eigen::Isometry3d CameraProjector::egoFromCamera(const msg::LineSet& l) {
   control::HeadAngles h;
@@ -36,6 +49,13 @@ int CameraProjector::projectLines(const msg::LineSet& l, const RoleTable& roles,
     const LineRole role = roles.of(s.color);
     if (role == LineRole::kNone) continue;
     const Eigen::Vector2d ua(s.x1_q8 / 256.0, s.y1_q8 / 256.0), ub(s.x2_q8 / 256.0, s.y2_q8 / 256.0);
+    // A scrap in the border strip (both ends in it, or a short piece with
+    // no real end reaching into it) is not a line: the corners' colour shift
+    // and vignetting make such scraps, and projected they reach far and wide.
+    const bool near_a = nearBorder(ua), near_b = nearBorder(ub);
+    const bool no_end = !(s.flags & msg::LineSegment::kValid1) && !(s.flags & msg::LineSegment::kValid2);
+    if (near_a && near_b) continue;
+    if ((near_a || near_b) && no_end && (ub - ua).norm() < kShortScrapPx) continue;
     const PlaneSegment p = camera_.projectSegmentToPlane(ego_from_cam, ua, ub, top_mm);
     if (p.status != ProjectStatus::kOk) continue;
     const double sigma_px = std::fmax(pixel_sigma_, s.residual_q8 / 256.0);

@@ -23,3 +23,13 @@ if(TARGET hakobu_replay)
     target_compile_options(test_cognition_replay PRIVATE -fno-sanitize=vptr)
   endif()
 endif()
+
+# The box model over a seeded spread of simulator scenes, rendered at test
+# time (host only; fewer scenes under the sanitizers, which run it slower).
+if(TARGET hakobu_replay AND TARGET hakobu_sim)
+  hakobu_host_test(test_cognition_spread SOURCES test_cognition_spread.cpp DEPS hakobu_replay hakobu_sim)
+  if(HAKOBU_SANITIZE)
+    target_compile_options(test_cognition_spread PRIVATE -fno-sanitize=vptr)
+    target_compile_definitions(test_cognition_spread PRIVATE HAKOBU_SPREAD_SCENES_DEFAULT=16)
+  endif()
+endif()

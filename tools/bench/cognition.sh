@@ -4,7 +4,8 @@
 # synthetic look-arounds, then the replay of the simulator log corpus
 # (host-tests/data/sim) against its ground truth.
 # Usage: tools/bench/cognition.sh BUILD_DIR MIPS_DIR
-# Writes build/bench/cognition.json (synthetic) and cognition_replay.json.
+# Writes build/bench/cognition.json (synthetic), cognition_replay.json and
+# cognition_spread.json (hakobu cogeval over the seeded spread).
 set -uo pipefail
 BUILD=${1:-build/host}
 bin="$BUILD/host-tests/cognition/bench_cognition"
@@ -24,6 +25,20 @@ if [ -x "$replay" ]; then
   [ -s build/bench/cognition_replay.json ] || status=1
 else
   echo "cognition: $replay not built (no hakobu_replay): replay figures missing"
+  status=1
+fi
+# The spread: 64 MuJoCo scenes (box 150-350 x 80-200 x 50-120 mm, range
+# 300-1000 mm, seen from all around) and 24 push positions, each a
+# look-around, rendered, logged and replayed through Vision and Cognition.
+hk="$BUILD/bin/hakobu"
+if [ -x "$hk" ]; then
+  echo
+  echo "cognition: single views and merged look-arounds over a spread of simulator scenes"
+  echo "  (hakobu cogeval --scenes 64 --push 24 --seed 5)"
+  "$hk" cogeval --scenes 64 --push 24 --seed 5 --dir build/bench/cogeval \
+      --json build/bench/cognition_spread.json || status=1
+else
+  echo "cognition: $hk not built: spread figures missing"
   status=1
 fi
 exit $status

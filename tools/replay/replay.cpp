@@ -92,6 +92,7 @@ Replayer::Replayer(const std::vector<std::uint8_t>& bytes, const ReplayOptions& 
   impl_->names.load((o.tm_path.empty() ? sim::defaultTmPath() : o.tm_path).c_str(),
                     (o.col_path.empty() ? sim::defaultColPath() : o.col_path).c_str(), le);
   impl_->stack->cognition.setPilot(nullptr);   // replay models; it does not drive
+  if (!o.plan_views) impl_->stack->cognition.setPlanning(false);
   host::Runtime& rt = impl_->runtime;
   rt.add(impl_->comm);
   rt.add(impl_->stack->vision);

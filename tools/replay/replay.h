@@ -24,6 +24,10 @@ namespace hakobu::replay {
 struct ReplayOptions {
   std::string tm_path, col_path;   // empty: the shared ERS-7 table
   std::string target_spec_path;    // empty: the log's "target_spec" text, else the default spec
+  // View planning in the Cognition object.  A replay cannot move the head,
+  // so the planner's looks never arrive; scoring tools turn it off so that
+  // the log's own head moves are the look-around.
+  bool plan_views = true;
 };
 
 struct FrameResult {

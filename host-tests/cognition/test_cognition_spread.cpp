@@ -1,0 +1,107 @@
+// The box model over a seeded spread of MuJoCo scenes (tools/sim/spread.h),
+// rendered into the build directory at test time and replayed through
+// Vision and Cognition (tools/replay/cogeval.h, what `hakobu cogeval` runs):
+// issue #5's accuracy targets.
+//   - single views: median length and width error <= 5 mm, median
+//     orientation error <= 2 deg, no confidently wrong orientation;
+//   - merging a look-around beats the median single view;
+//   - close behind the box (push positions, the box partly in view): no
+//     confident wrong size and no confidently wrong orientation, single or
+//     merged.
+// HAKOBU_SPREAD_SCENES scales the scene count (the sanitizer build defaults
+// to fewer: it renders and replays several times slower).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <sys/stat.h>
+
+#include "tools/replay/cogeval.h"
+#include "tools/sim/spread.h"
+
+using namespace hakobu;
+
+#ifndef HAKOBU_SPREAD_SCENES_DEFAULT
+#define HAKOBU_SPREAD_SCENES_DEFAULT 64
+#endif
+
+namespace {
+
+int scenesWanted(int full) {
+  int n = full;
+  if (const char* e = std::getenv("HAKOBU_SPREAD_SCENES")) n = std::atoi(e);
+  else n = full * HAKOBU_SPREAD_SCENES_DEFAULT / 64;
+  return n < 4 ? 4 : n;
+}
+
+replay::CogEval run(const sim::SpreadOptions& o, const std::string& dir) {
+  ::mkdir(dir.c_str(), 0755);
+  replay::CogEval eval;
+  for (const sim::SpreadScene& s : sim::makeSpread(o)) {
+    char name[40];
+    std::snprintf(name, sizeof name, "/scene_%03d.hlog", s.index);
+    sim::recordScene(s, dir + name, o.frames_per_look, o.seed);
+    eval.addLogFile(dir + name);
+    std::remove((dir + name).c_str());
+  }
+  std::fputs(eval.report().c_str(), stdout);
+  return eval;
+}
+
+}  // namespace
+
+TEST(CognitionSpread, SingleViewsAndMergedLookAroundsMeetTheTargets) {
+  sim::SpreadOptions o;
+  o.scenes = scenesWanted(64);
+  o.push_scenes = 0;
+  o.seed = 5;
+  const replay::CogEval eval = run(o, "spread_views.logs");
+  const replay::Summary v = replay::summarize(eval.views()), m = replay::summarize(eval.merged());
+  ASSERT_GE(v.n, static_cast<std::size_t>(o.scenes));   // the box is seen in (nearly) every scene, several times
+  ASSERT_GE(v.length_n, v.n / 4);
+  ASSERT_GE(v.width_n, v.n / 2);
+  ASSERT_GE(v.resolved, v.n / 2);
+  EXPECT_LE(v.length_med, 5.0);
+  EXPECT_LE(v.width_med, 5.0);
+  EXPECT_LE(v.heading_med, 2.0);
+  EXPECT_EQ(v.wrong, 0u) << "a confidently wrong orientation in a single view";
+  ASSERT_GE(m.n, static_cast<std::size_t>(o.scenes) * 9 / 10);
+  EXPECT_EQ(m.wrong, 0u) << "a confidently wrong merged orientation";
+  ASSERT_GE(m.length_n, m.n / 2);
+  ASSERT_GE(m.width_n, m.n / 2);
+  EXPECT_LT(m.length_med, v.length_med) << "merging must beat the median single view";
+  EXPECT_LT(m.width_med, v.width_med);
+  // The orientation merges to about the scene's own bias (the projection's
+  // pose-dependent error), which averaging views does not remove: merged
+  // and median single view are within a tenth of a degree of each other.
+  EXPECT_LE(m.heading_med, 2.0);
+  EXPECT_LT(m.heading_p95, v.heading_p95) << "merging must at least cut the tail";
+}
+
+TEST(CognitionSpread, PushPositionsGiveNoConfidentWrongModel) {
+  sim::SpreadOptions o;
+  o.scenes = 0;
+  o.push_scenes = scenesWanted(24);
+  o.seed = 7;
+  const replay::CogEval eval = run(o, "spread_push.logs");
+  const replay::Summary v = replay::summarize(eval.views()), m = replay::summarize(eval.merged());
+  ASSERT_GE(v.n, static_cast<std::size_t>(o.push_scenes));
+  EXPECT_EQ(v.wrong, 0u);
+  EXPECT_EQ(v.length_bad, 0u) << "a single view measured a wrong length close up";
+  EXPECT_EQ(v.width_bad, 0u) << "a single view measured a wrong width close up";
+  ASSERT_GE(m.n, static_cast<std::size_t>(o.push_scenes) * 9 / 10);
+  EXPECT_EQ(m.wrong, 0u);
+  EXPECT_EQ(m.length_bad, 0u);
+  EXPECT_EQ(m.width_bad, 0u);
+  if (m.width_n) {
+    EXPECT_LE(m.width_med, 5.0);
+  }
+  if (m.length_n) {
+    EXPECT_LE(m.length_med, 5.0);
+  }
+  EXPECT_LE(m.centre_med, 15.0);
+}
+
+// Mesa's OSMesa keeps allocations past exit (as in host-tests/sim).
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa\n"; }
