@@ -241,6 +241,9 @@ std::int32_t endAlong(const SegmentBuffers& seg, const LinePiece& p, int sign, s
   // Width at t_in: the slab's mean width is the width half a slab inside.
   std::int64_t w_in = s1 * 256 / slab + g_q16 * (slab / 2) / 65536;
   if (w_in < s1 * 128 / slab) w_in = s1 * 128 / slab;
+  // A sliver of less than 1/256 px width in the slab: no width to divide by,
+  // so no extrapolation either.
+  if (w_in <= 0) return sign * (e + 128);
   // L = A / (w_in + g L / 2), two rounds from L = A / w_in.  A in 1/256 px^2.
   std::int64_t len = a0 * 256 / w_in;                       // 1/256 px
   for (int k = 0; k < 2; ++k) {
