@@ -19,6 +19,7 @@
 
 #include "tools/replay/cogeval.h"
 #include "tools/sim/spread.h"
+#include "tools/sim/stack.h"
 
 using namespace hakobu;
 
@@ -33,6 +34,11 @@ int scenesWanted(int full) {
   if (const char* e = std::getenv("HAKOBU_SPREAD_SCENES")) n = std::atoi(e);
   else n = full * HAKOBU_SPREAD_SCENES_DEFAULT / 64;
   return n < 4 ? 4 : n;
+}
+
+bool haveColourTable() {
+  struct stat st;
+  return ::stat(sim::defaultTmPath().c_str(), &st) == 0 && ::stat(sim::defaultColPath().c_str(), &st) == 0;
 }
 
 replay::CogEval run(const sim::SpreadOptions& o, const std::string& dir) {
@@ -52,6 +58,7 @@ replay::CogEval run(const sim::SpreadOptions& o, const std::string& dir) {
 }  // namespace
 
 TEST(CognitionSpread, SingleViewsAndMergedLookAroundsMeetTheTargets) {
+  if (!haveColourTable()) GTEST_SKIP() << "no colour table at " << sim::defaultTmPath();
   sim::SpreadOptions o;
   o.scenes = scenesWanted(64);
   o.push_scenes = 0;
@@ -80,6 +87,7 @@ TEST(CognitionSpread, SingleViewsAndMergedLookAroundsMeetTheTargets) {
 }
 
 TEST(CognitionSpread, PushPositionsGiveNoConfidentWrongModel) {
+  if (!haveColourTable()) GTEST_SKIP() << "no colour table at " << sim::defaultTmPath();
   sim::SpreadOptions o;
   o.scenes = 0;
   o.push_scenes = scenesWanted(24);
