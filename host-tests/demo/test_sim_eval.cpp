@@ -203,4 +203,27 @@ TEST(SimEvalTrial, ATrialIsReproducibleFromItsSeed) {
   EXPECT_FALSE(a.path.empty());
 }
 
+
+TEST(SimEvalTrial, LeggedTrialsWalkPhysicallyAndEndInOneEvent) {
+  if (!haveData()) GTEST_SKIP() << "no shared ERS-7 data";
+  std::string why;
+  ASSERT_TRUE(simdemo::simHasLeggedMode(&why)) << why;
+  eval::TrialSpec s = eval::makeTrial(eval::Suite::kGoto, 0, 1, eval::WorldKind::kSim);
+  s.request.time_limit_s = 12.0f;
+  simdemo::SimEvalOptions o = quick();
+  o.legged = true;
+  const eval::TrialResult r = simdemo::runSimTrial(s, true, o);
+  EXPECT_FALSE(r.hung) << r.text;
+  EXPECT_NE(r.failure, "EXTRA_EVENTS");
+  EXPECT_NE(r.failure, "CRASHED");
+  if (r.failure == "FELL") {
+    EXPECT_FALSE(r.success);
+  }
+  // The legs carried the body somewhere: its true pose changed.
+  ASSERT_GE(r.path.size(), 2u);
+  const Pose& a = r.path.front().robot;
+  const Pose& b = r.path.back().robot;
+  EXPECT_GT(std::hypot(b.x - a.x, b.y - a.y) + 300.0 * std::fabs(b.theta - a.theta), 30.0) << r.text;
+}
+
 }  // namespace

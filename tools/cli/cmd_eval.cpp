@@ -31,7 +31,7 @@ void usage(FILE* f) {
                "  --walk-noise X  sim: scale the simulator's walk error (default 1; 0: exact odometry, to\n"
                "                tell planner failures from odometry drift)\n"
                "  --shadows     sim: the sun casts shadows (twice the render cost; off by default)\n"
-               "  --legged      the simulator's legged mode (refused until the simulator has one)\n"
+               "  --legged      the simulator's legged mode (the walk engine drives the legs physically; a fall fails the trial)\n"
                "Defaults: --trials 200 --seed 1 --world sim --jobs 1.\n");
 }
 

@@ -37,9 +37,8 @@ Pose trueRobot(const sim::Simulation& s) {
 }  // namespace
 
 bool simHasLeggedMode(std::string* why) {
-  *why = "the simulator's legged mode (tools/sim, helper \"legged\") has not landed in this build; "
-         "the MuJoCo trials run in kinematic mode";
-  return false;
+  why->clear();
+  return true;   // tools/sim/legged.h: the walk engine's joint commands drive the legs
 }
 
 std::string simWorldName(const SimEvalOptions& o) {
@@ -128,6 +127,7 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
   so.log_path = o.log_path;
   so.log_frames_every = std::max(1, o.log_frames_every);
   so.scripted_console = false;
+  so.legged = o.legged;
   // Objects and console outlive the simulation (its runtime unbinds them).
   sim::StackOptions sto;
   sto.target_spec_json = sc.target_spec_json;
@@ -244,6 +244,17 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
     char why[48];
     std::snprintf(why, sizeof why, " (box tilted %.0f deg)", max_tilt * 57.29577951308232);
     res.failure = "BOX_TIPPED";
+    res.text += why;
+  }
+  // Legged mode: a robot that fell has failed, whatever the box did.
+  if (s.stats().first_fall_s >= 0) {
+    res.success = false;
+    res.within = false;
+    res.claim_wrong = res.pilot_success;
+    char why[96];
+    std::snprintf(why, sizeof why, " (robot fell at %.1f s: %s)", s.stats().first_fall_s,
+                  s.stats().first_fall.substr(0, 40).c_str());
+    res.failure = "FELL";
     res.text += why;
   }
   if (events > 1) {
