@@ -34,14 +34,22 @@ const char* const kWalkcalFiles[] = {"final3fs.txt", "final3bs.txt", "final3fr.t
 void usage() {
   std::printf(
       "usage: hakobu walk calibrate [--walkcal DIR] [--json]\n"
-      "       hakobu walk table [--json | --json-out FILE] [--locus ellipse|rectangle]\n\n"
+      "       hakobu walk table [--json | --json-out FILE] [--locus ellipse|rectangle]\n"
+      "       hakobu walk measure --legged [--quick] [--out TABLE] [--json | --json-out FILE]\n"
+      "                           [--command VX,VY,W] [--params FX,RX,Y,FH,RH,T,LIFT,DUTY] [--trace]\n\n"
       "calibrate  fits control::WalkCalibration to DIR/final3*.txt (default\n"
       "           ../shared/data/ers7/walkcal) and prints per-axis and per-file residuals,\n"
       "           the fitted gains and the odometry noise fractions they imply.\n"
       "table      commanded versus achieved speed of the walk engine for commands across\n"
       "           its envelope (achieved from the legs' joint trajectories, no slip), the\n"
       "           fastest joint as a share of its speed limit, clip counts, and a sweep of a\n"
-      "           9x9x9 grid over the whole envelope.\n");
+      "           9x9x9 grid over the whole envelope.\n"
+      "measure    the walk engine in the simulator's legged mode: commanded versus achieved\n"
+      "           body speed over a grid of commands (exit 3 if any misses 20 %%); --out writes\n"
+      "           the measured speeds as a calibration table (walkcal format, all axes);\n"
+      "           --command measures one command (mm/s, mm/s, rad/s) instead of the grid;\n"
+      "           --params tries other gait parameters (paw x front/rear, paw y, heights mm,\n"
+      "           period s, lift mm, duty); --trace prints the body pose per step on stderr.\n");
 }
 
 bool readFile(const std::string& path, std::string* out) {
@@ -356,8 +364,8 @@ bool writeCalibrationTable(const std::string& path, const std::vector<sim::Legge
 }
 
 int measure(int argc, char** argv) {
-  bool legged = false, quick = false, json = false;
-  std::string out_table, json_out;
+  bool legged = false, quick = false, json = false, trace = false;
+  std::string out_table, json_out, command, params;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--legged") legged = true;
@@ -365,6 +373,9 @@ int measure(int argc, char** argv) {
     else if (a == "--json") json = true;
     else if (a == "--out" && i + 1 < argc) out_table = argv[++i];
     else if (a == "--json-out" && i + 1 < argc) json_out = argv[++i];
+    else if (a == "--command" && i + 1 < argc) command = argv[++i];
+    else if (a == "--params" && i + 1 < argc) params = argv[++i];
+    else if (a == "--trace") trace = true;
     else {
       std::fprintf(stderr, "hakobu walk measure: unknown argument '%s'\n", a.c_str());
       return 2;
@@ -376,17 +387,29 @@ int measure(int argc, char** argv) {
     return 2;
   }
   std::vector<WalkVelocity> grid = measureGrid(quick);
-  if (const char* e = std::getenv("HAKOBU_WALK_CMD")) {
+  if (!command.empty()) {
     WalkVelocity v;
-    std::sscanf(e, "%lf,%lf,%lf", &v.vx_mm_s, &v.vy_mm_s, &v.omega_rad_s);
+    char tail = 0;
+    if (std::sscanf(command.c_str(), "%lf,%lf,%lf%c", &v.vx_mm_s, &v.vy_mm_s, &v.omega_rad_s, &tail) != 3) {
+      std::fprintf(stderr, "hakobu walk measure: --command needs VX,VY,W (mm/s, mm/s, rad/s), not '%s'\n",
+                   command.c_str());
+      return 2;
+    }
     grid.assign(1, v);
   }
   sim::MeasureOptions mo;
-  if (std::getenv("HAKOBU_WALK_TRACE")) mo.trace = stderr;
+  if (trace) mo.trace = stderr;
   WalkParams wp;
-  if (const char* e = std::getenv("HAKOBU_WALK_PARAMS"))
-    std::sscanf(e, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &wp.front_x_mm, &wp.rear_x_mm, &wp.paw_y_mm, &wp.front_height_mm,
-                &wp.rear_height_mm, &wp.period_s, &wp.lift_mm, &wp.duty);
+  if (!params.empty()) {
+    char tail = 0;
+    if (std::sscanf(params.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf%c", &wp.front_x_mm, &wp.rear_x_mm, &wp.paw_y_mm,
+                    &wp.front_height_mm, &wp.rear_height_mm, &wp.period_s, &wp.lift_mm, &wp.duty, &tail) != 8) {
+      std::fprintf(stderr,
+                   "hakobu walk measure: --params needs eight numbers FX,RX,Y,FH,RH,T,LIFT,DUTY, not '%s'\n",
+                   params.c_str());
+      return 2;
+    }
+  }
   const std::vector<sim::LeggedMeasurement> rows = sim::measureLegged(grid, mo, wp);
   double sim_s = 0, cpu_s = 0;
   int within = 0, judged = 0, falls = 0;
