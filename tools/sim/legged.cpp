@@ -162,38 +162,32 @@ Eigen::Vector3d LeggedBody::centreOfMassInBody() const {
 
 double LeggedBody::massKg() const { return w_.model()->body_subtreemass[torso_body_]; }
 
+int LeggedBody::nonPawFloorGeom(int contact) const {
+  const mjContact& c = w_.data()->contact[contact];
+  int g1 = c.geom1, g2 = c.geom2;
+  if (g2 == floor_) std::swap(g1, g2);
+  if (g1 != floor_) return -1;
+  const int b = w_.model()->geom_bodyid[g2];
+  if (b < robot_body_min_ || b > robot_body_max_) return -1;
+  for (int l : paw_geom_)
+    if (g2 == l) return -1;
+  return g2;
+}
+
 int LeggedBody::nonPawFloorContacts() const {
-  const mjModel* m = w_.model();
-  const mjData* d = w_.data();
   int n = 0;
-  for (int i = 0; i < d->ncon; ++i) {
-    int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
-    if (g2 == floor_) std::swap(g1, g2);
-    if (g1 != floor_) continue;
-    const int b = m->geom_bodyid[g2];
-    if (b < robot_body_min_ || b > robot_body_max_) continue;
-    bool paw = false;
-    for (int l : paw_geom_) paw = paw || g2 == l;
-    if (!paw) ++n;
-  }
+  for (int i = 0; i < w_.data()->ncon; ++i) n += nonPawFloorGeom(i) >= 0;
   return n;
 }
 
 std::string LeggedBody::nonPawFloorGeoms() const {
   const mjModel* m = w_.model();
-  const mjData* d = w_.data();
   std::string out;
-  for (int i = 0; i < d->ncon; ++i) {
-    int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
-    if (g2 == floor_) std::swap(g1, g2);
-    if (g1 != floor_) continue;
-    const int b = m->geom_bodyid[g2];
-    if (b < robot_body_min_ || b > robot_body_max_) continue;
-    bool paw = false;
-    for (int l : paw_geom_) paw = paw || g2 == l;
-    if (paw) continue;
-    const char* gn = mj_id2name(m, mjOBJ_GEOM, g2);
-    const char* bn = mj_id2name(m, mjOBJ_BODY, b);
+  for (int i = 0; i < w_.data()->ncon; ++i) {
+    const int g = nonPawFloorGeom(i);
+    if (g < 0) continue;
+    const char* gn = mj_id2name(m, mjOBJ_GEOM, g);
+    const char* bn = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g]);
     out += std::string(out.empty() ? "" : ",") + (gn ? gn : "?") + "@" + (bn ? bn : "?");
   }
   return out;

@@ -104,6 +104,8 @@ class LeggedBody {
  private:
   World& w_;
   int torso_qpos_ = -1, torso_qvel_ = -1, torso_body_ = -1, floor_ = -1;
+  // The robot geom of contact i when it is a non-paw robot geom on the floor, else -1.
+  int nonPawFloorGeom(int contact) const;
   int paw_geom_[ers7::kNumLegs] = {-1, -1, -1, -1};
   int act_[ers7::kNumJoints] = {};
   int qpos_[ers7::kNumJoints] = {};
