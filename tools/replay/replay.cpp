@@ -13,6 +13,7 @@
 #include "hal/host/runtime.h"
 #include "hal/host/sim_loop.h"
 #include "tools/imageio/imageio.h"
+#include "tools/sim/locomotion_standin.h"
 #include "tools/sim/simulation.h"
 
 namespace hakobu::replay {
@@ -31,26 +32,6 @@ class ReplayComm : public hal::Object {
   hal::Subject<msg::CameraFrame> image_{this, "FbkImageSensor"};
   hal::Subject<msg::SensorFrame> sensor_{this, "Sensor"};
   hal::Observer<msg::EffectorCommand> effector_{this, "Effector", &ReplayComm::onEffector, hal::Overflow::kReject, 4};
-};
-
-// Stands in for Locomotion: publishes the logged odometry; takes the
-// cognition object's waypoints and head commands and does nothing with them.
-class ReplayLocomotion : public hal::Object {
- public:
-  ReplayLocomotion() : hal::Object("Locomotion") {}
-  bool sendOdometry(const msg::Odometry& o) { return odometry_.send(o); }
-
- private:
-  void onSensor(const msg::SensorFrame&) {}
-  void onWaypoints(const msg::WaypointQueue&) {}
-  void onHead(const msg::HeadCommand&) {}
-  hal::Subject<msg::EffectorCommand> effector_{this, "Effector"};
-  hal::Subject<msg::Odometry> odometry_{this, "Odometry"};
-  hal::Subject<msg::WaypointStatus> status_{this, "Status"};
-  hal::Observer<msg::SensorFrame> sensor_{this, "Sensor", &ReplayLocomotion::onSensor, hal::Overflow::kNewestWins, 2};
-  hal::Observer<msg::WaypointQueue> waypoints_{this, "Waypoints", &ReplayLocomotion::onWaypoints,
-                                               hal::Overflow::kNewestWins, 4};
-  hal::Observer<msg::HeadCommand> head_{this, "Head", &ReplayLocomotion::onHead, hal::Overflow::kNewestWins, 4};
 };
 
 std::string specFromLog(const std::vector<std::uint8_t>& bytes) {
@@ -76,7 +57,7 @@ struct Replayer::Impl {
   host::Runtime runtime;
   std::unique_ptr<host::SimLoop> loop;
   ReplayComm comm;
-  ReplayLocomotion loco;
+  sim::LocomotionStandIn loco;   // republishes the logged odometry
   sim::ScriptedConsole console;
   vision::ColorTable names;
 };

@@ -7,12 +7,9 @@
 
 #include "control/leg_kinematics.h"
 #include "firmware/msg/EffectorCommand.h"
-#include "firmware/msg/HeadCommand.h"
 #include "firmware/msg/Odometry.h"
-#include "firmware/msg/SensorFrame.h"
-#include "firmware/msg/WaypointQueue.h"
-#include "firmware/msg/WaypointStatus.h"
 #include "hal/ers7/robot.h"
+#include "tools/sim/locomotion_standin.h"
 #include "tools/sim/robot_geometry.h"
 #include "tools/sim/simulation.h"
 
@@ -51,11 +48,11 @@ control::HeadAngles lookAtEgo(const Eigen::Isometry3d& body_from_ego, double x, 
   return r.angles;
 }
 
-// Stands in for Locomotion while recording: holds the legs, moves the head
-// when told (one 8 ms frame: a jump), and publishes the still odometry.
-class HeadDriver : public hal::Object {
+// Moves the head when told (one 8 ms frame: a jump) and publishes the still
+// odometry, through a do-nothing Locomotion's ports.
+class HeadDriver {
  public:
-  HeadDriver() : hal::Object("Locomotion") {}
+  hal::Object& object() { return loco_; }
   bool setHead(const control::HeadAngles& h, std::uint64_t now_us) {
     msg::EffectorCommand c{};
     c.first_frame = 0;
@@ -65,27 +62,18 @@ class HeadDriver : public hal::Object {
     c.joint_urad[0][ers7::kHeadTilt] = static_cast<std::int32_t>(std::lround(h.tilt * 1e6));
     c.joint_urad[0][ers7::kHeadPan] = static_cast<std::int32_t>(std::lround(h.pan * 1e6));
     c.joint_urad[0][ers7::kHeadNod] = static_cast<std::int32_t>(std::lround(h.nod * 1e6));
-    return effector_.send(c);
+    return loco_.sendEffector(c);
   }
   void publishOdometry(std::uint64_t now_us, double body_height_mm, double pitch_rad) {
     msg::Odometry o{};
     o.timestamp_us = now_us;
     o.body_height_mm = static_cast<float>(body_height_mm);
     o.body_pitch_rad = static_cast<float>(pitch_rad);
-    odometry_.send(o);
+    loco_.sendOdometry(o);
   }
 
  private:
-  void onSensor(const msg::SensorFrame&) {}
-  void onWaypoints(const msg::WaypointQueue&) {}
-  void onHead(const msg::HeadCommand&) {}
-  hal::Subject<msg::EffectorCommand> effector_{this, "Effector"};
-  hal::Subject<msg::Odometry> odometry_{this, "Odometry"};
-  hal::Subject<msg::WaypointStatus> status_{this, "Status"};
-  hal::Observer<msg::SensorFrame> sensor_{this, "Sensor", &HeadDriver::onSensor, hal::Overflow::kNewestWins, 2};
-  hal::Observer<msg::WaypointQueue> waypoints_{this, "Waypoints", &HeadDriver::onWaypoints,
-                                               hal::Overflow::kNewestWins, 4};
-  hal::Observer<msg::HeadCommand> head_{this, "Head", &HeadDriver::onHead, hal::Overflow::kNewestWins, 4};
+  LocomotionStandIn loco_;
 };
 
 double lookSeconds(int frames_per_look) { return frames_per_look * ers7::kCameraFramePeriodUs * 1e-6 + 0.005; }
@@ -203,7 +191,7 @@ void recordScene(const SpreadScene& scene, const std::string& log_path, int fram
   so.scripted_console = false;
   Simulation sim(sc, so);
   HeadDriver driver;
-  sim.add(driver);
+  sim.add(driver.object());
   sim.wire(std::string(HAKOBU_SCENARIO_DIR) + "/../../../MS/OPEN-R/MW/CONF/CONNECT.CFG");
   sim.start();
   const Stance st = stanceFor(kDefaultStanceRad);
