@@ -65,6 +65,28 @@ constexpr double kOffsetFraction[5] = {-1.0, -0.55, 0.0, 0.55, 1.0};
 
 }  // namespace
 
+PushTermination pushTermination(double D, double R, double disp, double rot, double rot_tol) {
+  PushTermination t;
+  // The request's tolerance is 15 % and 10 deg; the Pilot's belief after
+  // strokes carries the model's and the odometry's errors, so it claims
+  // success only within 10 % (at least 12 mm) of the requested distance,
+  // and pushes on while it is more than 40 % of that short.
+  t.band_mm = std::max(12.0, 0.10 * D);
+  t.done_t = D <= 0.0 || disp >= D - 0.4 * t.band_mm;
+  t.over = D > 0.0 && disp > D + t.band_mm;
+  t.done_r = R == 0.0 ? std::fabs(rot) <= rot_tol : (R > 0.0 ? rot >= R - 0.035 : rot <= R + 0.035);
+  return t;
+}
+
+double pushStrokeAim(double remaining_mm, double stop_short_mm) {
+  if (remaining_mm <= 0.0) return 0.0;
+  // A long push stops short and finishes after a look: the box's travel
+  // per stroke (the chest's gap, the box sliding on) is the least certain
+  // number here, so the margin grows with what is left.
+  if (remaining_mm > 3.0 * stop_short_mm) return remaining_mm - std::max(stop_short_mm, 0.2 * remaining_mm);
+  return remaining_mm;
+}
+
 const char* pilotReasonName(std::uint8_t reason) {
   switch (reason) {
     case msg::PilotEvent::kNone: return "NONE";
@@ -124,6 +146,7 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
            0.0, now_us);
   }
   if (now_us < last_now_us_) now_us = last_now_us_;
+  last_now_us_ = now_us;
   req_ = r;
   if (req_.safe_distance_mm == 0.0f) req_.safe_distance_mm = kDefaultSafeDistanceMm;
   if (req_.subtend_angle_rad == 0.0f) req_.subtend_angle_rad = kDefaultSubtendAngleRad;
@@ -136,6 +159,9 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   have_anchor_ = false;
   contact_travel_mm_ = 0.0;
   jump_waits_ = 0;
+  verify_armed_ = false;
+  remeasure_ = false;
+  verifications_ = 0;
   have_rel_ = false;
   sxy_ = sxx_ = 0.0;
   h_aa_ = h_ad_ = h_dd_ = h_ae_ = h_de_ = 0.0;
@@ -346,8 +372,10 @@ void Pilot::tick(std::uint64_t now) {
   if (now < last_now_us_) now = last_now_us_;
   last_now_us_ = now;
   if (!active_) return;
+  // The request may carry a later clock sample than the ticks before it.
+  const std::uint64_t elapsed = now > start_us_ ? now - start_us_ : 0;
   if (req_.time_limit_s > 0.0f &&
-      now - start_us_ > static_cast<std::uint64_t>(static_cast<double>(req_.time_limit_s) * 1e6)) {
+      elapsed > static_cast<std::uint64_t>(static_cast<double>(req_.time_limit_s) * 1e6)) {
     finish(msg::PilotEvent::kFailure, msg::PilotEvent::kTimeout, "time limit reached", 0.0, 0.0, now);
     return;
   }
@@ -491,6 +519,11 @@ void Pilot::decide(std::uint64_t now) {
                        drift_rad_per_mm_ * std::max(0.0, static_cast<double>(odom_.distance_mm) - stroke_.odo_start_mm));
     box_world_ = world_from_odom_ * corrected;
     world_from_odom_ = box_world_ * box_.pose.inverse();
+  } else if (remeasure_) {
+    // A re-model to confirm a push's end, from the modelling range: the
+    // box as seen now (the odometry since the stroke is short) replaces
+    // the estimate made right after the stroke.
+    box_world_ = world_from_odom_ * box_.pose;
   } else if (modelJumped()) {
     // A jump far beyond odometry drift (a flipped orientation rebuilt by
     // cognition, the box moved by someone): look again before believing it,
@@ -541,6 +574,7 @@ void Pilot::decide(std::uint64_t now) {
     }
     world_from_odom_ = box_world_ * box_.pose.inverse();
   }
+  remeasure_ = false;
   rel_robot_ = box_.pose.inverse() * robotPose();
   rel_odo_ = robotPose();
   rel_dist_ = odom_.distance_mm;
@@ -561,6 +595,37 @@ bool Pilot::modelJumped() const {
   const Pose expected = world_from_odom_.inverse() * box_world_;
   return std::fabs(angleDiff(box_.pose.theta, expected.theta)) > 0.6 ||
          std::hypot(box_.pose.x - expected.x, box_.pose.y - expected.y) > 150.0;
+}
+
+bool Pilot::confirmed(std::uint64_t now) {
+  if (verify_armed_ && cycles_ == verify_cycle_ + 1) {
+    const double d = std::hypot(box_.pose.x - verify_box_.pose.x, box_.pose.y - verify_box_.pose.y);
+    const double dth = std::fabs(angleDiff(box_.pose.theta, verify_box_.pose.theta));
+    if (d <= tune_.verify_agree_mm && dth <= tune_.verify_agree_rad) {
+      verify_armed_ = false;
+      return true;
+    }
+  }
+  const bool pushing = req_.kind == msg::PilotRequest::kPushTarget || req_.kind == msg::PilotRequest::kPushToPose;
+  if (pushing && have_odom_ && tooCloseToJudge() && retreats_ < 3) {
+    // The chest at the box: models from here are poor; step back first,
+    // the decision after it arms the confirmation.
+    ++retreats_;
+    verify_armed_ = false;
+    remeasure_ = true;
+    const Pose r = robotPose();
+    stepBack(clampd(tune_.model_range_mm - std::hypot(box_.pose.x - r.x, box_.pose.y - r.y), 60.0,
+                    tune_.max_retreat_mm),
+             now);
+    return false;
+  }
+  verify_armed_ = true;
+  verify_cycle_ = cycles_;
+  verify_box_ = box_;
+  ++verifications_;
+  remeasure_ = pushing;
+  enterModel(now, now + tune_.settle_us);
+  return false;
 }
 
 void Pilot::decideLook(std::uint64_t now) {
@@ -588,6 +653,7 @@ void Pilot::decideGoto(std::uint64_t now) {
   const GotoParams gp = gotoParams(goal, std::isnan(req_.goal_theta_rad) ? kNaN : req_.goal_theta_rad,
                                    tune_.arrive_mm, tune_.arrive_rad);
   if (approachStep(gp, now)) {
+    if (!confirmed(now)) return;
     const Pose g = pilot::gotoGoal(box_, gp);
     const Pose r = robotPose();
     char text[48];
@@ -704,18 +770,13 @@ void Pilot::decidePush(std::uint64_t now) {
     }
   }
   retreats_ = 0;
-  const double tol_t = std::max(5.0, 0.03 * D);
+  const PushTermination term = pushTermination(D, R, disp, rot, tune_.push_rot_tolerance_rad);
+  const double over_t = term.band_mm;
+  const bool done_t = term.done_t, over = term.over, done_r = term.done_r;
   const double tol_r = tune_.push_rot_tolerance_rad;
-  // The request's own tolerance is 15 % and 10 deg; the Pilot claims
-  // success only well inside it (its belief after strokes carries the
-  // odometry's error over the contact walks).
-  const double over_t = std::max(15.0, 0.08 * D);
-  const bool done_t = D <= 0.0 || disp >= D - tol_t;
-  const bool over = D > 0.0 && disp > D + over_t;
   const double rot_err = rot - R;
-  const bool done_r = R == 0.0f ? std::fabs(rot) <= tol_r
-                                : (R > 0.0f ? rot >= R - 0.035 : rot <= R + 0.035);
   if (pushing_ && done_t && (done_r || over)) {
+    if (!confirmed(now)) return;
     char text[48];
     const bool ok = !over && (R == 0.0f || std::fabs(rot_err) <= 0.13);
     if (ok) {
@@ -760,16 +821,14 @@ void Pilot::decidePush(std::uint64_t now) {
   double travel = 1e9;
   const double max_contact = static_cast<double>(req_.max_walk_mm);
   if (!done_t) {
-    double rem = D - disp;
-    // A long push stops short and finishes after a look: the box's travel
-    // per stroke is the least certain number here.
-    if (rem > 3.0 * tune_.stop_short_mm) rem -= tune_.stop_short_mm;
-    travel = std::min(travel, rem / std::max(0.2, std::hypot(resp.dx, resp.dy)));
+    travel = std::min(travel, pushStrokeAim(D - disp, tune_.stop_short_mm) /
+                                  std::max(0.2, std::hypot(resp.dx, resp.dy)));
   } else if (R == 0.0f) {
     // Distance reached, heading not: a short turning push within the
     // overshoot the tolerance leaves, if it leaves enough for one.
     travel = std::max(0.0, D + 0.5 * over_t - disp) / std::max(0.2, std::hypot(resp.dx, resp.dy));
     if (travel < 20.0) {
+      if (!confirmed(now)) return;
       char text[48];
       const bool ok = std::fabs(rot) <= 0.13;
       std::snprintf(text, sizeof text, "pushed %.0f mm, turned %.1f deg", disp, rot * 57.29578);
@@ -880,6 +939,7 @@ void Pilot::decidePushToPose(std::uint64_t now) {
   const Vec2 ep(goal.x - box_.pose.x, goal.y - box_.pose.y);
   const double eth = angleDiff(goal.theta, box_.pose.theta);
   if (ep.norm() <= tune_.pose_tolerance_mm && std::fabs(eth) <= tune_.pose_tolerance_rad) {
+    if (!confirmed(now)) return;
     char text[48];
     std::snprintf(text, sizeof text, "box at pose: %.0f mm %.1f deg", ep.norm(), eth * 57.29578);
     finish(msg::PilotEvent::kSuccess, msg::PilotEvent::kNone, text, ep.norm(), eth, now);

@@ -74,6 +74,12 @@ struct PilotTuning {
   double turn_rad_s = 1.0;
   int max_cycles = 150;                // re-model/re-plan cycles per request
   int max_strokes = 60;                // PushToPose: pushes
+  // Before any success claim the Pilot re-models from where it stands
+  // (views merged after it stopped, the head on the box) and claims only
+  // when that decision agrees with the one before: the box within these of
+  // where the previous model had it, the goal still met.
+  double verify_agree_mm = 20.0;
+  double verify_agree_rad = 0.05;
 };
 
 class Pilot {
@@ -104,6 +110,8 @@ class Pilot {
   State state() const { return state_; }
   Phase phase() const { return phase_; }
   int cycles() const { return cycles_; }
+  // Re-models run to confirm a success before claiming it (this request).
+  int verifications() const { return verifications_; }
   const msg::PilotRequest& currentRequest() const { return req_; }
   // The box at the first push stroke (corrected world) and now (odometry frame).
   const pilot::Box& startBox() const { return start_box_; }
@@ -138,6 +146,11 @@ class Pilot {
                         const pilot::PushPrimitive& prim, double travel_mm, std::uint64_t now);
   void observeStroke();
   bool tooCloseToJudge() const;
+  // A decision says the goal is met: true when it confirms the previous
+  // decision's (a re-model with views merged since, the box where that one
+  // had it); otherwise re-models (stepping back first when pushing with the
+  // chest at the box) and returns false.
+  bool confirmed(std::uint64_t now);
   bool closeModelSuspect() const;   // after a stroke: the model up close does not fit
   void stepBack(double mm, std::uint64_t now);
   double rotationOffset(const pilot::PushPrimitive& base, double travel_mm, double want_rad) const;
@@ -168,6 +181,11 @@ class Pilot {
   int cycles_ = 0, reacquire_attempts_ = 0, strokes_ = 0, stuck_ = 0, approaches_ = 0;
   int reacquire_step_ = 0;
   int retreats_ = 0;
+  bool verify_armed_ = false;      // the last decision said "met"; this one must confirm it
+  int verify_cycle_ = 0;           // the cycle of that decision
+  int verifications_ = 0;
+  pilot::Box verify_box_;          // the box (odometry frame) at that decision
+  bool remeasure_ = false;         // push: the next model re-measures the box (not drift)
 
   msg::Odometry odom_{};
   bool have_odom_ = false;
@@ -217,6 +235,20 @@ class Pilot {
   msg::PilotEvent events_[kEventSlots];
   int event_head_ = 0, event_count_ = 0;
 };
+
+// When a PushTarget ends, from the Pilot's belief: displacement disp (mm)
+// and rotation rot (rad) since the first stroke, for the request's D (mm)
+// and R (rad).
+struct PushTermination {
+  double band_mm = 0.0;   // |disp - D| within this: a success claim (mm)
+  bool done_t = false;    // the distance is reached (or none was asked)
+  bool over = false;      // pushed beyond the band: an overshoot
+  bool done_r = false;    // the rotation is reached (or held, for R == 0)
+};
+PushTermination pushTermination(double D, double R, double disp, double rot, double rot_tol);
+// The box travel the next stroke aims at with remaining_mm still to go:
+// all of it near the goal, short of it (by stop_short_mm or 20 %) when far.
+double pushStrokeAim(double remaining_mm, double stop_short_mm);
 
 const char* pilotReasonName(std::uint8_t reason);   // "NONE", "TARGET_LOST", ...
 

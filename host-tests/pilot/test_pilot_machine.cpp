@@ -32,6 +32,10 @@ struct ExactWorld {
   bool pushed = false;
   double close_shrink_mm = -1.0;      // views with the box centre nearer than this shrink its size
   int back_walks = 0;                 // backward walks (stepping back to re-model)
+  // Someone moves the box by this the moment the Pilot first decides the
+  // goal is met (before it has confirmed that with a re-model).
+  Vec2 shift_at_first_claim{0.0, 0.0};
+  bool shifted = false;
   std::uint64_t now = 0;
   std::uint32_t queue_id = 0;
   std::uint8_t queue_state = msg::WaypointStatus::kIdle;
@@ -124,6 +128,10 @@ struct ExactWorld {
         p.onTarget(m);
       }
       p.tick(now);
+      if (!shifted && p.verifications() >= 1 && shift_at_first_claim.norm() > 0.0) {
+        shifted = true;
+        box.pose = Pose(box.pose.x + shift_at_first_claim.x(), box.pose.y + shift_at_first_claim.y(), box.pose.theta);
+      }
       msg::WaypointQueue q;
       while (p.popWaypoints(&q)) walk(q);
       msg::HeadCommand h;
@@ -164,6 +172,46 @@ TEST(PilotMachine, GotoBackOfBoxEndsWithOneSuccessAtTheGoal) {
   EXPECT_LT(std::hypot(w.robot.x - g.x(), w.robot.y - g.y()), 15.0);
   EXPECT_LT(std::fabs(angleDiff(w.box.pose.theta, w.robot.theta)), 0.05);   // facing the box
   EXPECT_EQ(w.run(p, 5.0), 0);   // nothing more
+  EXPECT_GE(p.verifications(), 1);   // re-modelled standing at the goal before claiming it
+}
+
+// The success claim needs a second, fresh model from where the robot
+// stands: a box that turns out elsewhere then (here: moved 60 mm at the
+// moment of the first "arrived") is walked to again, not claimed.
+TEST(PilotMachine, GotoArrivalIsConfirmedByAReModelBeforeTheClaim) {
+  ExactWorld w = frontOfBox();
+  w.shift_at_first_claim = Vec2(45.0, -40.0);
+  Pilot p;
+  const msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kGotoTarget, 40);
+  ASSERT_EQ(w.run(p, 300.0, &r), 1);
+  ASSERT_TRUE(w.shifted);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_GE(p.verifications(), 2);
+  const Vec2 g = w.box.pose.transform(Vec2(backGoalX(200.0f, 60.0f), 0.0));
+  EXPECT_LT(std::hypot(w.robot.x - g.x(), w.robot.y - g.y()), 15.0);
+  EXPECT_LT(w.events[0].error_mm, 15.0f);
+}
+
+// A push's end is confirmed the same way: the box found 50 mm short at the
+// confirming re-model is pushed on to the requested distance.
+TEST(PilotMachine, PushEndIsConfirmedByAReModelBeforeTheClaim) {
+  ExactWorld w = frontOfBox();
+  const Box start = w.box;
+  // Back along the push (the box's -x), as if the first model after the
+  // last stroke had been 50 mm too far.
+  w.shift_at_first_claim = Vec2(-50.0 * std::cos(start.pose.theta), -50.0 * std::sin(start.pose.theta));
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 41);
+  r.push_distance_mm = 300.0f;
+  ASSERT_EQ(w.run(p, 600.0, &r), 1);
+  ASSERT_TRUE(w.shifted);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_GE(p.verifications(), 2);
+  // The box ends the requested distance from where it stood (the shift
+  // made up for by pushing on), not 50 mm short of it.
+  const Vec2 d = start.pose.inverseTransform(Vec2(w.box.pose.x, w.box.pose.y));
+  EXPECT_NEAR(d.x(), 300.0, 20.0);
+  EXPECT_LT(std::fabs(d.y()), 10.0);
 }
 
 TEST(PilotMachine, PushTargetPushesTheRequestedDistanceAndStops) {
@@ -349,6 +397,50 @@ TEST(PilotMachine, TimeLimitEndsTheRequest) {
   r.time_limit_s = 4.0f;
   ASSERT_EQ(w.run(p, 30.0, &r), 1);
   EXPECT_EQ(w.events[0].reason, msg::PilotEvent::kTimeout);
+}
+
+// The request may carry a later clock sample than the ticks that follow it
+// (hosts feed odometry and exposure times): no instant time-out.
+TEST(PilotMachine, TimeLimitCountsFromTheRequestWhateverTheClockOrder) {
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kGotoTarget, 18);
+  r.time_limit_s = 10.0f;
+  p.tick(1000000);
+  ASSERT_TRUE(p.request(r, 5000000));
+  p.tick(4900000);   // an older sample than the request's
+  p.tick(9000000);
+  msg::PilotEvent e;
+  EXPECT_FALSE(p.popEvent(&e));
+  p.tick(15100000);
+  ASSERT_TRUE(p.popEvent(&e));
+  EXPECT_EQ(e.reason, msg::PilotEvent::kTimeout);
+}
+
+TEST(PilotPush, TerminationBandAndStrokeAim) {
+  // 10 % of the request (at least 12 mm): inside the request's 15 %.
+  PushTermination t = pushTermination(400.0, 0.0, 390.0, 0.0, 0.06);
+  EXPECT_DOUBLE_EQ(t.band_mm, 40.0);
+  EXPECT_TRUE(t.done_t);
+  EXPECT_FALSE(t.over);
+  EXPECT_TRUE(t.done_r);
+  t = pushTermination(400.0, 0.0, 380.0, 0.0, 0.06);   // 20 mm short: push on (more than 40 % of the band)
+  EXPECT_FALSE(t.done_t);
+  t = pushTermination(400.0, 0.0, 441.0, 0.1, 0.06);   // beyond the band, and turned
+  EXPECT_TRUE(t.over);
+  EXPECT_FALSE(t.done_r);
+  t = pushTermination(100.0, 0.0, 96.0, 0.0, 0.06);
+  EXPECT_DOUBLE_EQ(t.band_mm, 12.0);
+  EXPECT_TRUE(t.done_t);
+  // Rotation requests: reached from below, either sign.
+  EXPECT_TRUE(pushTermination(0.0, 0.4, 0.0, 0.38, 0.06).done_r);
+  EXPECT_FALSE(pushTermination(0.0, 0.4, 0.0, 0.3, 0.06).done_r);
+  EXPECT_TRUE(pushTermination(0.0, -0.4, 0.0, -0.38, 0.06).done_r);
+  EXPECT_FALSE(pushTermination(0.0, -0.4, 0.0, 0.38, 0.06).done_r);
+  // Strokes: short of a far goal by 20 % (at least stop_short), all of a near one.
+  EXPECT_DOUBLE_EQ(pushStrokeAim(400.0, 35.0), 320.0);
+  EXPECT_DOUBLE_EQ(pushStrokeAim(150.0, 35.0), 115.0);
+  EXPECT_DOUBLE_EQ(pushStrokeAim(90.0, 35.0), 90.0);
+  EXPECT_DOUBLE_EQ(pushStrokeAim(-5.0, 35.0), 0.0);
 }
 
 TEST(PilotMachine, PushToPoseReachesAGoalPose) {
