@@ -65,21 +65,33 @@ void CognitionObject::setTarget(const vision::TargetSpec& spec, const vision::Ro
   looking_ = false;
 }
 
-control::Pose2D CognitionObject::poseAt(std::uint64_t t_us) const {
+control::Pose2D CognitionObject::poseAt(std::uint64_t t_us, vision::PoseSigma* sigma) const {
+  if (sigma) *sigma = vision::PoseSigma{};
   if (odo_count_ == 0) return control::Pose2D();
+  auto setSigma = [&](const msg::Odometry& o) {
+    if (sigma) *sigma = vision::PoseSigma{o.sigma_xy_mm, o.sigma_theta_rad};
+  };
   // Oldest to newest: entries odo_next_ - odo_count_ .. odo_next_ - 1.
   const msg::Odometry* prev = nullptr;
   for (int k = odo_count_; k >= 1; --k) {
     const msg::Odometry& o = odo_[(odo_next_ - k + kOdoHistory) % kOdoHistory];
     if (o.timestamp_us >= t_us) {
-      if (!prev || o.timestamp_us == prev->timestamp_us) return control::Pose2D(o.x_mm, o.y_mm, o.theta_rad);
+      if (!prev || o.timestamp_us == prev->timestamp_us) {
+        setSigma(o);
+        return control::Pose2D(o.x_mm, o.y_mm, o.theta_rad);
+      }
       const double a = double(t_us - prev->timestamp_us) / double(o.timestamp_us - prev->timestamp_us);
       const double dth = control::angleDiff(o.theta_rad, prev->theta_rad);
+      if (sigma) {
+        sigma->xy_mm = static_cast<float>(prev->sigma_xy_mm + a * (o.sigma_xy_mm - prev->sigma_xy_mm));
+        sigma->theta_rad = static_cast<float>(prev->sigma_theta_rad + a * (o.sigma_theta_rad - prev->sigma_theta_rad));
+      }
       return control::Pose2D(prev->x_mm + a * (o.x_mm - prev->x_mm), prev->y_mm + a * (o.y_mm - prev->y_mm),
                              prev->theta_rad + a * dth);
     }
     prev = &o;
   }
+  setSigma(*prev);
   return control::Pose2D(prev->x_mm, prev->y_mm, prev->theta_rad);   // newer than all: the latest
 }
 
@@ -210,19 +222,22 @@ void CognitionObject::processView(const vision::PlaneView& v, std::uint32_t fram
     ++counters_.views;
     if (odo_count_ == 0) ++counters_.no_odometry;
     if (!head_settled_) ++counters_.unsettled_head;
-    const std::uint32_t rebuilds = tracker_.rebuilds();
+    const std::uint32_t rebuilds = tracker_.rebuilds() + tracker_.rebases();
     if (merging_) {
       vision::TargetEstimate weighted = view_;
       if (sigma_scale_ != 1.0f) {
         for (vision::Feature& f : weighted.points) f.sigma_mm *= sigma_scale_;
       }
-      const vision::MergeResult r = tracker_.merge(weighted, poseAt(t_us));
+      vision::PoseSigma sigma;
+      const control::Pose2D pose = poseAt(t_us, &sigma);
+      const vision::MergeResult r = tracker_.merge(weighted, pose, sigma);
       if (r != vision::MergeResult::kEmpty && r != vision::MergeResult::kRejectedOutlier &&
           r != vision::MergeResult::kRejectedFlip) {
         ++counters_.merged;
       }
     }
-    if (tracker_.rebuilds() != rebuilds) planner_.reset();   // a fresh model: every point may be seen again
+    // A fresh or moved model: every point may be seen again.
+    if (tracker_.rebuilds() + tracker_.rebases() != rebuilds) planner_.reset();
   }
   // After the robot has moved, points that were out of sight may not be.
   if (odo_count_) {

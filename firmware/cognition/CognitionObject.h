@@ -137,7 +137,8 @@ class CognitionObject : public hal::Object {
   // A HeadCommand went out (planner's or Pilot's): until the measured head
   // has reached its angles, views are not merged.
   void expectHead(const msg::HeadCommand& h);
-  control::Pose2D poseAt(std::uint64_t t_us) const;
+  // The odometry pose at t_us (interpolated), and its uncertainty then.
+  control::Pose2D poseAt(std::uint64_t t_us, vision::PoseSigma* sigma = nullptr) const;
 
   // Ports, in stub.cfg order: subjects, then observers.
   hal::Subject<msg::TargetModel> target_{this, "Target"};

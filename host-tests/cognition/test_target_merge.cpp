@@ -237,7 +237,7 @@ TEST(Merge, LinesFromDifferentViewsResolveTheOrientation) {
   EXPECT_NEAR(t.model().width_mm, box.width, 0.5f);
 }
 
-TEST(Merge, ABoxThatMovedIsRebuilt) {
+TEST(Merge, ABoxThatMovedIsReBasedWithItsShape) {
   const TargetSpec spec = test::defaultSpec();
   Box box = worldBox();
   const Pose2D robot = around(box, box.heading);
@@ -246,13 +246,133 @@ TEST(Merge, ABoxThatMovedIsRebuilt) {
   t.merge(see(spec, box, robot, Sight::all(Window{})), robot);
   box.cx += 150 * std::cos(box.heading);   // pushed along its +x
   box.cy += 150 * std::sin(box.heading);
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(t.merge(see(spec, box, robot, Sight::all(Window{})), robot), MergeResult::kRejectedOutlier);
+  // Seen close up: only the near line and part of the far one; the views
+  // fit the model's shape 150 mm on.
+  const Sight part = Sight::all(rect(-kInf, kInf, -60, kInf));
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(t.merge(see(spec, box, robot, part), robot), MergeResult::kRejectedOutlier);
   }
-  EXPECT_EQ(t.merge(see(spec, box, robot, Sight::all(Window{})), robot), MergeResult::kRebuilt);
-  EXPECT_NEAR(t.model().centre.x, box.cx, 0.5f);
+  EXPECT_EQ(t.merge(see(spec, box, robot, part), robot), MergeResult::kRebased);
+  EXPECT_EQ(t.rebases(), 1u);
+  EXPECT_EQ(t.rebuilds(), 0u);
+  EXPECT_NEAR(t.model().centre.x, box.cx, 1.0f);
+  EXPECT_NEAR(t.model().centre.y, box.cy, 1.0f);
+  EXPECT_TRUE(t.model().length_known);   // the shape came along
+  EXPECT_NEAR(t.model().length_mm, box.length, 0.5f);
+  EXPECT_EQ(t.views(), 3u);
+  // Pushed on along its lines: the valid ends say where.  Just re-based,
+  // the model may still move a little: it follows.
+  box.cx += 80 * -std::sin(box.heading);
+  box.cy += 80 * std::cos(box.heading);
+  for (int i = 0; i < 3; ++i) {
+    const MergeResult r = t.merge(see(spec, box, robot, Sight::all(Window{})), robot);
+    EXPECT_TRUE(r == MergeResult::kMerged || r == MergeResult::kRebased) << mergeResultName(r);
+  }
+  EXPECT_NEAR(t.model().centre.x, box.cx, 2.0f);
+  EXPECT_NEAR(t.model().centre.y, box.cy, 2.0f);
+  EXPECT_NEAR(t.model().length_mm, box.length, 0.5f);
+  // A model that has settled (no drift allowed) and a box pushed along its
+  // lines: re-based after three views.
+  TargetTracker u(spec);
+  u.merge(see(spec, box, robot, Sight::all(Window{})), robot);
+  box.cx += 80 * -std::sin(box.heading);
+  box.cy += 80 * std::cos(box.heading);
+  EXPECT_EQ(u.merge(see(spec, box, robot, Sight::all(Window{})), robot), MergeResult::kRejectedOutlier);
+  EXPECT_EQ(u.merge(see(spec, box, robot, Sight::all(Window{})), robot), MergeResult::kRejectedOutlier);
+  EXPECT_EQ(u.merge(see(spec, box, robot, Sight::all(Window{})), robot), MergeResult::kRebased);
+  EXPECT_NEAR(u.model().centre.x, box.cx, 1.0f);
+  EXPECT_NEAR(u.model().centre.y, box.cy, 1.0f);
   t.reset();
   EXPECT_FALSE(t.present());
+}
+
+TEST(Merge, ViewsThatFitNoPoseRebuildOnlyWhenTheyAgree) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  const Pose2D robot = around(box, box.heading);
+  TargetTracker t(spec);
+  t.merge(see(spec, box, robot, Sight::all(Window{})), robot);
+  t.merge(see(spec, box, robot, Sight::all(Window{})), robot);
+  // Two other boxes (much wider: the lines' spacing fits no pose of the
+  // model) seen in turn: odd views that do not agree with each other.
+  Box wide = box, wider = box;
+  wide.width = 260;
+  wider.width = 380;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(t.merge(see(spec, i % 2 ? wider : wide, robot, Sight::all(Window{})), robot),
+              MergeResult::kRejectedOutlier);
+  }
+  EXPECT_EQ(t.rebuilds(), 0u);
+  EXPECT_NEAR(t.model().width_mm, box.width, 0.5f);
+  // The same wide box again and again: the model was wrong, rebuild.
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(t.merge(see(spec, wide, robot, Sight::all(Window{})), robot), MergeResult::kRejectedOutlier);
+  }
+  EXPECT_EQ(t.merge(see(spec, wide, robot, Sight::all(Window{})), robot), MergeResult::kRebuilt);
+  EXPECT_NEAR(t.model().width_mm, wide.width, 0.5f);
+  EXPECT_EQ(t.rebases(), 0u);
+}
+
+// The robot walks around a box that stands still while its odometry drifts
+// (a heading error that grows, and a position error): the model stays
+// where the latest views put it relative to the body, its shape stays the
+// long-run merge.
+TEST(Merge, FollowsTheBodyWhileOdometryDrifts) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  std::mt19937 rng(3);
+  TargetTracker t(spec);
+  float sigma_xy = 0, sigma_th = 0;
+  double err_x = 0, err_y = 0, err_th = 0;   // odometry error (odometry from truth)
+  Pose2D truth, odo;
+  for (int stop = 0; stop < 8; ++stop) {
+    truth = around(box, box.heading + 0.25f * stop - 0.8f, 650 - 25 * stop);
+    // Walking to the next stop: the odometry drifts, and says it may have.
+    err_th += 0.03;
+    err_x += 12;
+    err_y -= 9;
+    sigma_xy += 20;
+    sigma_th += 0.035f;
+    odo = Pose2D(err_x, err_y, err_th) * truth;
+    for (int k = 0; k < 4; ++k) {
+      const TargetEstimate v = see(spec, box, truth, Sight::all(Window{}), 2.0f, &rng);
+      const MergeResult r = t.merge(v, odo, PoseSigma{sigma_xy, sigma_th});
+      EXPECT_TRUE(r == MergeResult::kFirst || r == MergeResult::kMerged) << stop << " " << mergeResultName(r);
+    }
+  }
+  // The model relative to the body (odometry frame to body) against the
+  // truth relative to the robot.
+  const TargetEstimate body = t.modelIn(odo.inverse());
+  const Box want = inEgo(box, truth);
+  const float off = std::hypot(body.centre.x - want.cx, body.centre.y - want.cy);
+  // Kept in the odometry frame, the model would be off by the drift since
+  // the first views.
+  const Vec2 kept = transformEstimate(t.model(), t.correction().inverse()).centre;
+  const Eigen::Vector2d kb = odo.inverseTransform({kept.x, kept.y});
+  const float off_kept = std::hypot(static_cast<float>(kb.x()) - want.cx, static_cast<float>(kb.y()) - want.cy);
+  std::printf("body-relative centre error: %.1f mm following the drift, %.1f mm kept in the odometry frame\n", off,
+              off_kept);
+  EXPECT_LT(off, 8.0f);
+  EXPECT_GT(off_kept, 60.0f);
+  EXPECT_LT(test::angleDiff(body.heading_rad, want.heading), 0.02f);
+  EXPECT_NEAR(t.model().length_mm, box.length, 3.0f);
+  EXPECT_NEAR(t.model().width_mm, box.width, 3.0f);
+  EXPECT_GT(t.positionSigma(), 0.0f);
+  EXPECT_LT(t.positionSigma(), sigma_xy);
+}
+
+TEST(Merge, StandingStillTheCorrectionStaysPut) {
+  const TargetSpec spec = test::defaultSpec();
+  const Box box = worldBox();
+  std::mt19937 rng(4);
+  TargetTracker t(spec);
+  const Pose2D robot = around(box, box.heading + 0.3f);
+  for (int k = 0; k < 10; ++k) {
+    t.merge(see(spec, box, robot, Sight::all(Window{}), 3.0f, &rng), robot, PoseSigma{40, 0.1f});
+  }
+  EXPECT_EQ(t.correction().x, 0.0);
+  EXPECT_EQ(t.correction().y, 0.0);
+  EXPECT_EQ(t.correction().theta, 0.0);
 }
 
 TEST(Merge, AFalselyValidEndDoesNotShortenTheBox) {
