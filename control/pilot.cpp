@@ -87,6 +87,20 @@ double pushStrokeAim(double remaining_mm, double stop_short_mm) {
   return remaining_mm;
 }
 
+Pose correctedForOdometry(const Pose& robot_before, const Pose& robot_now, double walked_mm, const Pose& seen,
+                         double odo_scale, double turn_scale, double drift_rad_per_mm) {
+  // The walk as odometry has it, in the frame of the robot before it.
+  const Pose d = robot_before.inverse() * robot_now;
+  // As it was: the turn scaled and drifted, the path's length scaled; the
+  // direction of the path turned by half the heading error (the error grows
+  // along the way).
+  const double err = (turn_scale - 1.0) * d.theta + drift_rad_per_mm * walked_mm;
+  const double c = std::cos(0.5 * err), s = std::sin(0.5 * err);
+  const Pose d_true(odo_scale * (c * d.x - s * d.y), odo_scale * (s * d.x + c * d.y), d.theta + err);
+  // The box was seen relative to the robot where it truly stood.
+  return robot_before * d_true * (robot_now.inverse() * seen);
+}
+
 const char* pilotReasonName(std::uint8_t reason) {
   switch (reason) {
     case msg::PilotEvent::kNone: return "NONE";
@@ -512,11 +526,9 @@ void Pilot::decide(std::uint64_t now) {
   } else if (stroke_.valid) {
     // Moved by our push: the robot's odometry over the stroke, corrected
     // by the scale learnt while the box stood still, carries the box.
-    const Pose r = robotPose();
-    Pose corrected(box_.pose.x + (odo_scale_ - 1.0) * (r.x - stroke_.robot_start.x),
-                   box_.pose.y + (odo_scale_ - 1.0) * (r.y - stroke_.robot_start.y),
-                   box_.pose.theta + (turn_scale_ - 1.0) * angleDiff(r.theta, stroke_.robot_start.theta) +
-                       drift_rad_per_mm_ * std::max(0.0, static_cast<double>(odom_.distance_mm) - stroke_.odo_start_mm));
+    const Pose corrected = correctedForOdometry(stroke_.robot_start, robotPose(),
+                                                std::max(0.0, static_cast<double>(odom_.distance_mm) - stroke_.odo_start_mm),
+                                                box_.pose, odo_scale_, turn_scale_, drift_rad_per_mm_);
     box_world_ = world_from_odom_ * corrected;
     world_from_odom_ = box_world_ * box_.pose.inverse();
   } else if (remeasure_) {

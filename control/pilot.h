@@ -250,6 +250,14 @@ PushTermination pushTermination(double D, double R, double disp, double rot, dou
 // all of it near the goal, short of it (by stop_short_mm or 20 %) when far.
 double pushStrokeAim(double remaining_mm, double stop_short_mm);
 
+// A box seen (odometry frame) with the robot at robot_now after a walk from
+// robot_before (walked_mm of path), placed where it is relative to the
+// robot's pose before the walk when the walk is corrected by the odometry's
+// learnt errors: its scale, its turn scale and its heading drift per mm.
+pilot::Pose correctedForOdometry(const pilot::Pose& robot_before, const pilot::Pose& robot_now, double walked_mm,
+                                 const pilot::Pose& seen, double odo_scale, double turn_scale,
+                                 double drift_rad_per_mm);
+
 const char* pilotReasonName(std::uint8_t reason);   // "NONE", "TARGET_LOST", ...
 
 }  // namespace hakobu::control

@@ -416,6 +416,32 @@ TEST(PilotMachine, TimeLimitCountsFromTheRequestWhateverTheClockOrder) {
   EXPECT_EQ(e.reason, msg::PilotEvent::kTimeout);
 }
 
+// The box seen after a stroke is placed by the robot's corrected walk: a
+// turn under-reported by odometry rotates the box about the robot, a short
+// scale moves it along the walk.
+TEST(PilotPush, BoxSeenAfterAWalkIsPlacedByTheCorrectedWalk) {
+  const Pose origin(0.0, 0.0, 0.0);
+  // Exact odometry: unchanged.
+  Pose b = correctedForOdometry(origin, Pose(200.0, 0.0, 0.3), 200.0, Pose(400.0, 50.0, 0.1), 1.0, 1.0, 0.0);
+  EXPECT_NEAR(b.x, 400.0, 1e-9);
+  EXPECT_NEAR(b.y, 50.0, 1e-9);
+  EXPECT_NEAR(b.theta, 0.1, 1e-9);
+  // A quarter turn that was truly 10 % more: the box 300 mm ahead is turned with the robot.
+  b = correctedForOdometry(origin, Pose(0.0, 0.0, 1.5707963), 0.0, Pose(0.0, 300.0, 0.0), 1.0, 1.1, 0.0);
+  EXPECT_NEAR(b.x, 300.0 * std::cos(1.1 * 1.5707963), 0.01);
+  EXPECT_NEAR(b.y, 300.0 * std::sin(1.1 * 1.5707963), 0.01);
+  EXPECT_NEAR(b.theta, 0.15707963, 1e-6);
+  // 200 mm walked that were truly 220: the box 100 mm ahead is 20 mm farther.
+  b = correctedForOdometry(origin, Pose(200.0, 0.0, 0.0), 200.0, Pose(300.0, 0.0, 0.0), 1.1, 1.0, 0.0);
+  EXPECT_NEAR(b.x, 320.0, 1e-6);
+  EXPECT_NEAR(b.y, 0.0, 1e-6);
+  // Heading drift along a straight walk: the robot ends turned and off to that side.
+  b = correctedForOdometry(origin, Pose(200.0, 0.0, 0.0), 200.0, Pose(300.0, 0.0, 0.0), 1.0, 1.0, 0.0005);
+  EXPECT_NEAR(b.theta, 0.1, 1e-9);
+  EXPECT_GT(b.y, 15.0);   // left: 200 mm at 0.05 rad plus 100 mm at 0.1 rad
+  EXPECT_LT(b.y, 21.0);
+}
+
 TEST(PilotPush, TerminationBandAndStrokeAim) {
   // 10 % of the request (at least 12 mm): inside the request's 15 %.
   PushTermination t = pushTermination(400.0, 0.0, 390.0, 0.0, 0.06);
