@@ -176,6 +176,8 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   verify_armed_ = false;
   remeasure_ = false;
   verifications_ = 0;
+  lend_head_ = false;
+  look_arounds_ = 0;
   have_rel_ = false;
   sxy_ = sxx_ = 0.0;
   h_aa_ = h_ad_ = h_dd_ = h_ae_ = h_de_ = 0.0;
@@ -374,6 +376,7 @@ void Pilot::finish(std::uint8_t result, std::uint8_t reason, const char* text, d
   msg::setText(e.text, text);
   pushEvent(e);
   active_ = false;
+  lend_head_ = false;
   state_ = State::kIdle;
   phase_ = Phase::kNone;
 }
@@ -413,6 +416,18 @@ void Pilot::tick(std::uint64_t now) {
       return;
     }
     case State::kModel:
+      if (lend_head_) {
+        // View planning has the head.  Its status in the model is its own
+        // once it has planned (give it a moment): complete or stuck ends
+        // the look-around early.
+        const bool planner_done = now - state_since_us_ > 1000000 &&
+                                  (model_.view_status == 2 || model_.view_status == 3);
+        if (now < lend_until_us_ && !planner_done) return;
+        lend_head_ = false;
+        // Back to the box: the decision averages views from here on.
+        enterModel(now, now + tune_.settle_us);
+        return;
+      }
       if (modelFresh() && modelComplete()) {
         if (model_.timestamp_us != avg_last_us_ && (model_.views == 0 || model_.views != avg_last_views_)) {
           // a new view: average it in
@@ -637,6 +652,14 @@ bool Pilot::confirmed(std::uint64_t now) {
   ++verifications_;
   remeasure_ = pushing;
   enterModel(now, now + tune_.settle_us);
+  if (model_.missing != 0 && tune_.look_around_us > 0 && look_arounds_ < tune_.max_look_arounds) {
+    // Points still missing: let view planning look for them from here
+    // first (the look at the box waits until the head comes back).
+    ++look_arounds_;
+    lend_head_ = true;
+    lend_until_us_ = now + tune_.look_around_us;
+    out_head_ready_ = false;
+  }
   return false;
 }
 

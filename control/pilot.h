@@ -80,6 +80,12 @@ struct PilotTuning {
   // where the previous model had it, the goal still met.
   double verify_agree_mm = 20.0;
   double verify_agree_rad = 0.05;
+  // A model still missing feature points when a success is to be confirmed:
+  // the Pilot lends the head to cognition's view planning (it looks for the
+  // missing points from where the robot stands) for at most this long, then
+  // looks at the box again and re-models (us; 0: never).
+  std::uint64_t look_around_us = 4000000;
+  int max_look_arounds = 2;            // per request
 };
 
 class Pilot {
@@ -107,6 +113,10 @@ class Pilot {
   bool popEvent(msg::PilotEvent* out);
 
   bool busy() const { return active_; }
+  // A request runs and the Pilot aims the head (false while it lends the
+  // head to cognition's view planning to complete the model).
+  bool ownsHead() const { return active_ && !lend_head_; }
+  int lookArounds() const { return look_arounds_; }
   State state() const { return state_; }
   Phase phase() const { return phase_; }
   int cycles() const { return cycles_; }
@@ -186,6 +196,9 @@ class Pilot {
   int verifications_ = 0;
   pilot::Box verify_box_;          // the box (odometry frame) at that decision
   bool remeasure_ = false;         // push: the next model re-measures the box (not drift)
+  bool lend_head_ = false;         // the head is cognition's view planning's until lend_until_us_
+  std::uint64_t lend_until_us_ = 0;
+  int look_arounds_ = 0;
 
   msg::Odometry odom_{};
   bool have_odom_ = false;

@@ -23,7 +23,9 @@ class PilotAdapter : public PilotSeam {
   bool popWaypoints(msg::WaypointQueue* out) override { return pilot_.popWaypoints(out); }
   bool popHead(msg::HeadCommand* out) override { return pilot_.popHead(out); }
   bool popEvent(msg::PilotEvent* out) override { return pilot_.popEvent(out); }
-  bool busy() const override { return pilot_.busy(); }
+  // Cognition plans looks while the Pilot does not aim the head (no request,
+  // or the Pilot lends it to complete the model before a success claim).
+  bool busy() const override { return pilot_.ownsHead(); }
 
   control::Pilot& pilot() { return pilot_; }
   const control::Pilot& pilot() const { return pilot_; }

@@ -36,6 +36,10 @@ struct ExactWorld {
   // goal is met (before it has confirmed that with a re-model).
   Vec2 shift_at_first_claim{0.0, 0.0};
   bool shifted = false;
+  // The model's missing points and view-planning status (TargetModel v2).
+  std::uint8_t missing = 0, view_status = 0;
+  double lent_s = 0.0;        // time the Pilot lent the head to view planning
+  int head_while_lent = 0;    // head commands the Pilot sent while it had lent the head
   std::uint64_t now = 0;
   std::uint32_t queue_id = 0;
   std::uint8_t queue_state = msg::WaypointStatus::kIdle;
@@ -125,6 +129,8 @@ struct ExactWorld {
           m.x_mm += 60.0f;
         }
         m.height_mm = 100.0f;
+        m.missing = missing;
+        m.view_status = view_status;
         p.onTarget(m);
       }
       p.tick(now);
@@ -134,9 +140,13 @@ struct ExactWorld {
       }
       msg::WaypointQueue q;
       while (p.popWaypoints(&q)) walk(q);
+      const bool lent = p.busy() && !p.ownsHead();
+      if (lent) lent_s += 0.032;
       msg::HeadCommand h;
-      while (p.popHead(&h))
+      while (p.popHead(&h)) {
         if (h.mode == msg::HeadCommand::kScan) ++scans;
+        if (lent) ++head_while_lent;
+      }
       msg::PilotEvent e;
       while (p.popEvent(&e)) events.push_back(e);
       if (events.size() > before && !p.busy()) break;
@@ -190,6 +200,41 @@ TEST(PilotMachine, GotoArrivalIsConfirmedByAReModelBeforeTheClaim) {
   const Vec2 g = w.box.pose.transform(Vec2(backGoalX(200.0f, 60.0f), 0.0));
   EXPECT_LT(std::hypot(w.robot.x - g.x(), w.robot.y - g.y()), 15.0);
   EXPECT_LT(w.events[0].error_mm, 15.0f);
+}
+
+// A model still missing points at the goal: before the claim the Pilot
+// lends the head to cognition's view planning (which looks for them) for at
+// most look_around_us, sending no head command of its own meanwhile; a
+// planner that says it is stuck ends that after a second.
+TEST(PilotMachine, MissingPointsAtTheGoalLendTheHeadToViewPlanningFirst) {
+  ExactWorld w = frontOfBox();
+  w.missing = 0x03;
+  w.view_status = 1;   // looking
+  Pilot p;
+  const msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kGotoTarget, 42);
+  ASSERT_EQ(w.run(p, 300.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_GE(p.lookArounds(), 1);
+  EXPECT_LE(p.lookArounds(), PilotTuning().max_look_arounds);
+  EXPECT_GT(w.lent_s, 3.5);
+  EXPECT_LT(w.lent_s, 4.0 * PilotTuning().max_look_arounds + 0.2);
+  EXPECT_EQ(w.head_while_lent, 0);
+  EXPECT_FALSE(p.ownsHead());   // idle: cognition plans looks again
+
+  ExactWorld s = frontOfBox();
+  s.missing = 0x03;
+  s.view_status = 3;   // stuck: nothing more to see from here
+  Pilot q;
+  ASSERT_EQ(s.run(q, 300.0, &r), 1);
+  EXPECT_EQ(s.events[0].result, msg::PilotEvent::kSuccess) << s.events[0].text;
+  EXPECT_GE(q.lookArounds(), 1);
+  EXPECT_LT(s.lent_s, 1.2 * q.lookArounds());
+
+  ExactWorld c = frontOfBox();   // a complete model: no look-around
+  Pilot k;
+  ASSERT_EQ(c.run(k, 300.0, &r), 1);
+  EXPECT_EQ(k.lookArounds(), 0);
+  EXPECT_EQ(c.lent_s, 0.0);
 }
 
 // A push's end is confirmed the same way: the box found 50 mm short at the
