@@ -31,7 +31,12 @@ struct LineParams {
   std::uint32_t min_pixels = 10;                  // smallest region considered (px)
   std::uint32_t max_region_pixels = 12000;        // larger regions are surfaces, not tape (px)
   std::int32_t min_length_q8 = 8 * 256;           // shortest segment (1/256 px)
-  std::int32_t min_aspect_q8 = 3 * 256;           // length / width at least (1/256)
+  // Length / width at least (1/256; 1.6).  Not 3: the side line runs away
+  // from a robot in front of the box, and from the ERS-7's low camera at
+  // 400-800 mm it is foreshortened to 1-2.5 times its width (MuJoCo view
+  // planning: the intersections were never seen from such starts).  The
+  // fill test below still tells a bar from a blob.
+  std::int32_t min_aspect_q8 = 410;
   std::int32_t max_width_q8 = 40 * 256;           // widest tape (1/256 px)
   std::int32_t bridge_angle_q12 = 330;            // collinear within (1/4096 rad, ~4.6 deg)
   std::int32_t bridge_offset_q8 = 3 * 256;        // lateral offset within max(this, width/2)

@@ -20,4 +20,17 @@ AimStatus KinematicAimer::aimAt(float x_mm, float y_mm, float z_mm, AimAngles* o
   }
 }
 
+bool KinematicAimer::cameraPosition(const AimAngles& a, float* x_mm, float* y_mm, float* z_mm) const {
+  control::HeadAngles h;
+  h.tilt = a.tilt_rad;
+  h.pan = a.pan_rad;
+  h.nod = a.nod_rad;
+  const Eigen::Vector3d c =
+      (control::egoFromBody(height_mm_, pitch_rad_, roll_rad_) * control::bodyFromCamera(h)).translation();
+  *x_mm = static_cast<float>(c.x());
+  *y_mm = static_cast<float>(c.y());
+  *z_mm = static_cast<float>(c.z());
+  return true;
+}
+
 }  // namespace hakobu::vision

@@ -22,9 +22,13 @@ class KinematicAimer final : public HeadAimer {
   AimStatus aim(float x_mm, float y_mm, float z_mm, AimAngles* out) const override {
     return aimAt(x_mm, y_mm, z_mm, out);
   }
+  bool cameraAt(const AimAngles& a, float* x_mm, float* y_mm, float* z_mm) const override {
+    return cameraPosition(a, x_mm, y_mm, z_mm);
+  }
 
  private:
   AimStatus aimAt(float x_mm, float y_mm, float z_mm, AimAngles* out) const;
+  bool cameraPosition(const AimAngles& a, float* x_mm, float* y_mm, float* z_mm) const;
   float height_mm_ = 105, pitch_rad_ = 0, roll_rad_ = 0;
 };
 

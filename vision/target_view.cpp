@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "hal/ers7/robot.h"
+
 namespace hakobu::vision {
 
 const char* unseeableName(Unseeable u) {
@@ -11,6 +13,7 @@ const char* unseeableName(Unseeable u) {
     case Unseeable::kTooClose: return "too close";
     case Unseeable::kTooFar: return "too far";
     case Unseeable::kNotFound: return "not found after looking (hidden or occluded)";
+    case Unseeable::kTooForeshortened: return "too foreshortened from here (the side line is a stub in the image)";
   }
   return "?";
 }
@@ -23,6 +26,25 @@ const char* viewStatusName(ViewPlan::Status s) {
     case ViewPlan::Status::kStuck: return "stuck";
   }
   return "?";
+}
+
+static_assert(static_cast<int>(kNumFeatures) == static_cast<int>(msg::TargetModel::kNumPoints), "points differ");
+static_assert(static_cast<int>(Unseeable::kTooForeshortened) == 5 && static_cast<int>(ViewPlan::Status::kStuck) == 3,
+              "msg::viewWhyText / viewStatusText name these codes");
+
+void describePlan(const ViewPlan& p, msg::TargetModel* t) {
+  t->unseeable = p.unseeable;
+  t->view_status = static_cast<std::uint8_t>(p.status);
+  const bool look = p.status == ViewPlan::Status::kLook;
+  t->view_point = look ? static_cast<std::uint8_t>(p.point) : msg::TargetModel::kNoPoint;
+  for (int i = 0; i < kNumFeatures; ++i) t->why[i] = static_cast<std::uint8_t>(p.reason[i]);
+  t->look_x_mm = look ? p.target_world.x : 0;
+  t->look_y_mm = look ? p.target_world.y : 0;
+  t->head_tilt_rad = look ? p.head.tilt_rad : 0;
+  t->head_pan_rad = look ? p.head.pan_rad : 0;
+  t->head_nod_rad = look ? p.head.nod_rad : 0;
+  const float a10 = p.side_aspect * 10 + 0.5f;
+  t->side_aspect_x10 = static_cast<std::uint8_t>(a10 > 255 ? 255 : a10 < 0 ? 0 : a10);
 }
 
 void ViewPlanner::looked(FeatureId id, bool now_valid) {
@@ -104,6 +126,31 @@ Vec2 ViewPlanner::predict(const TargetEstimate& m, FeatureId id) const {
   return x * xh + y * yh;
 }
 
+bool ViewPlanner::sideInImage(const TargetEstimate& m, Vec2 p, float heading_ego_rad, float cx, float cy, float cz,
+                              float* aspect, float* px) const {
+  const float top = spec_.height_mm;
+  if (cz <= top + 1) return false;
+  // The side tape runs across the box from one long edge's inset to the
+  // other's (tools/sim/mjcf.cpp lays it so; the spec's layout).
+  const float width = m.width_known ? m.width_mm : params_.guess_width_mm;
+  const float len = std::fmax(width - 2 * spec_.edge_inset_mm, spec_.tape_width_mm);
+  const Vec2 xh = unitFromAngle(heading_ego_rad), yh = rot90(xh);
+  const float r[3] = {p.x - cx, p.y - cy, top - cz};
+  const float rn = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+  if (rn < 1) return false;
+  // Each vector's part across the line of sight: its size in the image.
+  auto across = [&](Vec2 v) {
+    const float a = (v.x * r[0] + v.y * r[1]) / (rn * rn);
+    const float q[3] = {v.x - a * r[0], v.y - a * r[1], -a * r[2]};
+    return std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+  };
+  const float l_img = across(len * xh), w_img = across(spec_.tape_width_mm * yh);
+  const float focal_px = static_cast<float>(ers7::kImageWidth / 2 / std::tan(ers7::kHorizontalFov / 2));
+  *aspect = w_img > 0 ? l_img / w_img : 0;
+  *px = focal_px * l_img / rn;
+  return true;
+}
+
 ViewPlan ViewPlanner::plan(const TargetEstimate& m, const control::Pose2D& world_from_ego,
                            const HeadAimer& aimer) const {
   ViewPlan out;
@@ -148,6 +195,18 @@ ViewPlan ViewPlanner::plan(const TargetEstimate& m, const control::Pose2D& world
       const AimStatus s = aimer.aim(ego.x, ego.y, top, &head);
       if (s == AimStatus::kOutOfRange) why = Unseeable::kOutOfHeadRange;
       else if (s == AimStatus::kTooClose) why = Unseeable::kTooClose;
+    }
+    // An intersection needs the side line: is it long and slender enough
+    // in the image from the camera of this look?
+    float cx = 0, cy = 0, cz = 0, aspect = 0, px = 0;
+    if (why == Unseeable::kNo && (id == kFrontIntersection || id == kBackIntersection) &&
+        aimer.cameraAt(head, &cx, &cy, &cz) &&
+        sideInImage(m, ego, m.heading_rad - static_cast<float>(world_from_ego.theta), cx, cy, cz, &aspect, &px)) {
+      out.side_aspect = aspect;
+      out.side_px = px;
+      const float fa = aspect / params_.min_side_aspect, fl = px / params_.min_side_px;
+      const float worst = std::fmin(fa, fl);
+      if (worst < params_.foreshortened_margin || (worst < 1 && looks_[id] >= 1)) why = Unseeable::kTooForeshortened;
     }
     if (why == Unseeable::kNo) {
       out.status = ViewPlan::Status::kLook;

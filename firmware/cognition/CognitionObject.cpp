@@ -256,6 +256,8 @@ void CognitionObject::processView(const vision::PlaneView& v, std::uint32_t fram
   t.confidence = tracker_.confidence();
   t.unseeable = plan_.unseeable;
   t.view_status = static_cast<std::uint8_t>(plan_.status);
+  vision::describePlan(plan_, &t);
+  t.looks = counters_.looks;
   if (!target_.send(t)) ++counters_.send_failures;
   if (pilot_) {
     pilot_->onTarget(t);

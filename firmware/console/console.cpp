@@ -325,6 +325,7 @@ void Console::cmdStatus(int s, const Args&) {
   }
   say(s, "target: %s, %u views", have_target_ && target_.present ? "present" : "none",
       static_cast<unsigned>(have_target_ ? target_.views : 0));
+  if (have_target_ && target_.present && target_.view_status) sayView(s, target_);
   if (have_event_)
     say(s, "last event: request %u %s (%s)", static_cast<unsigned>(last_event_.request_id),
         resultName(last_event_.result), reasonName(last_event_.reason));
@@ -372,7 +373,32 @@ void Console::cmdModel(int s, const Args&) {
         static_cast<double>(p.x_mm), static_cast<double>(p.y_mm), static_cast<double>(p.sigma_mm),
         p.valid ? "valid  " : "invalid", static_cast<unsigned>(p.observations));
   }
+  if (t.view_status) sayView(s, t);
   say(s, "ok");
+}
+
+// View planning as the model reports it: the look under way (point, where
+// it is predicted, the head angles sent) or why it stopped, and for each
+// point it gave up on, why.
+void Console::sayView(int s, const msg::TargetModel& t) {
+  if (t.view_status == 1 && t.view_point < msg::TargetModel::kNumPoints) {
+    say(s, "view: looking at %s (predicted %.1f %.1f mm), head tilt %.1f pan %.1f nod %.1f deg, %u looks done",
+        kPointNames[t.view_point], static_cast<double>(t.look_x_mm), static_cast<double>(t.look_y_mm),
+        static_cast<double>(t.head_tilt_rad * kRadToDeg), static_cast<double>(t.head_pan_rad * kRadToDeg),
+        static_cast<double>(t.head_nod_rad * kRadToDeg), static_cast<unsigned>(t.looks));
+  } else {
+    say(s, "view: %s, %u looks done%s", msg::viewStatusText(t.view_status), static_cast<unsigned>(t.looks),
+        t.view_status == 3 ? "; what is missing cannot be seen from here" : "");
+  }
+  for (std::size_t i = 0; i < msg::TargetModel::kNumPoints; ++i) {
+    if (!(t.unseeable >> i & 1u)) continue;
+    if (t.why[i] == 5 && t.side_aspect_x10) {
+      say(s, "  %-11s %s (side line %.1f:1 in the image)", kPointNames[i], msg::viewWhyText(t.why[i]),
+          t.side_aspect_x10 / 10.0);
+    } else {
+      say(s, "  %-11s %s", kPointNames[i], msg::viewWhyText(t.why[i]));
+    }
+  }
 }
 
 void Console::fillCommon(msg::PilotRequest& r) const {

@@ -141,6 +141,7 @@ class Console : public Sessions {
   void cmdHelp(int s, const Args& a);
   void cmdStatus(int s, const Args& a);
   void cmdModel(int s, const Args& a);
+  void sayView(int s, const msg::TargetModel& t);
   void cmdLook(int s, const Args& a);
   void cmdGoto(int s, const Args& a);
   void cmdPush(int s, const Args& a);

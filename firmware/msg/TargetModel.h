@@ -36,10 +36,43 @@ struct TargetModel {
   std::uint8_t missing;        // bit per Point not yet valid (v2)
   std::uint8_t unseeable;      // bit per Point view planning cannot see from here (v2)
   std::uint8_t view_status;    // vision::ViewPlan::Status: 0 none, 1 looking, 2 complete, 3 stuck (v2)
+  // View planning (v3): the point looked at, where the head is sent for it
+  // and why each point cannot be seen from here.
+  std::uint8_t view_point;     // Point the head looks at (view_status 1), kNoPoint otherwise
+  std::uint8_t why[kNumPoints];// per Point: vision::Unseeable (0 visible, 1 out of the head's range,
+                               // 2 too close, 3 too far, 4 not found after looking, 5 too foreshortened)
+  std::uint8_t side_aspect_x10;// the side line's predicted length / width in the image x10 (0: none; max 255)
+  float look_x_mm, look_y_mm;  // view_point's predicted position, world frame (mm)
+  float head_tilt_rad, head_pan_rad, head_nod_rad;   // head angles commanded for the look (rad)
+  std::uint32_t looks;         // planned looks ended so far (count)
+  static constexpr std::uint8_t kNoPoint = 255;
   static constexpr std::uint8_t kLengthMeasured = 1;  // both ends of a line seen
   static constexpr std::uint8_t kWidthMeasured = 2;   // both front and back lines seen
   static constexpr std::uint8_t kCentreLocated = 4;   // centre placed (measured or from the model's size)
 };
-HAKOBU_MESSAGE_TRAITS(TargetModel, 2, 20 + 10 * 4 + 6 * 16 + 4);
+// Names of TargetModel::view_status and TargetModel::why codes (the values
+// of vision::ViewPlan::Status and vision::Unseeable), for consoles and tools.
+inline const char* viewStatusText(std::uint8_t s) {
+  switch (s) {
+    case 0: return "no plan";
+    case 1: return "looking";
+    case 2: return "complete";
+    case 3: return "stuck";
+    default: return "?";
+  }
+}
+inline const char* viewWhyText(std::uint8_t why) {
+  switch (why) {
+    case 0: return "visible";
+    case 1: return "out of the head's range";
+    case 2: return "too close";
+    case 3: return "too far";
+    case 4: return "not found after looking (hidden or occluded)";
+    case 5: return "too foreshortened from here";
+    default: return "?";
+  }
+}
+
+HAKOBU_MESSAGE_TRAITS(TargetModel, 3, 20 + 10 * 4 + 6 * 16 + 4 + 8 + 5 * 4 + 4);
 
 }  // namespace hakobu::msg

@@ -327,6 +327,46 @@ TEST_F(ConsoleTest, ModelSegAndStatusReportWhatTheObserversGot) {
   EXPECT_NE(st[1].find("runs 77"), std::string::npos);
 }
 
+// View planning's state from the TargetModel: the look under way in model
+// and status; when stuck, each point given up on and why.
+TEST_F(ConsoleTest, ModelAndStatusShowViewPlanning) {
+  msg::TargetModel t = box();
+  t.view_status = 1;
+  t.view_point = msg::TargetModel::kBackLeft;
+  t.look_x_mm = 570;
+  t.look_y_mm = 141;
+  t.head_tilt_rad = -0.349066f;
+  t.head_pan_rad = 0.174533f;
+  t.head_nod_rad = 0;
+  t.looks = 4;
+  console.onTarget(t);
+  auto m = run("model");
+  ASSERT_EQ(m.size(), 2u + msg::TargetModel::kNumPoints + 2u);
+  EXPECT_EQ(m[m.size() - 2],
+            "view: looking at back_left (predicted 570.0 141.0 mm), head tilt -20.0 pan 10.0 nod 0.0 deg, 4 looks done");
+  auto st = run("status");
+  bool found = false;
+  for (const std::string& l : st) found = found || l.rfind("view: looking at back_left", 0) == 0;
+  EXPECT_TRUE(found);
+  t.view_status = 3;
+  t.view_point = msg::TargetModel::kNoPoint;
+  t.unseeable = (1u << msg::TargetModel::kFrontIntersection) | (1u << msg::TargetModel::kBackRight);
+  t.why[msg::TargetModel::kFrontIntersection] = 5;
+  t.why[msg::TargetModel::kBackRight] = 1;
+  t.side_aspect_x10 = 12;
+  t.looks = 6;
+  console.onTarget(t);
+  m = run("model");
+  ASSERT_EQ(m.size(), 2u + msg::TargetModel::kNumPoints + 4u);
+  EXPECT_EQ(m[m.size() - 4], "view: stuck, 6 looks done; what is missing cannot be seen from here");
+  EXPECT_EQ(m[m.size() - 3], "  back_right  out of the head's range");
+  EXPECT_EQ(m[m.size() - 2], "  front_cross too foreshortened from here (side line 1.2:1 in the image)");
+  // No plan (planning off, the Pilot owns the head): no view lines.
+  t.view_status = 0;
+  console.onTarget(t);
+  EXPECT_EQ(run("model").size(), 2u + msg::TargetModel::kNumPoints + 1u);
+}
+
 struct FakeLog : LogControl {
   bool on = false;
   std::string where;

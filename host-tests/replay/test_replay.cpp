@@ -73,6 +73,35 @@ TEST_P(ReplayCorpus, VisionSeesTheTapeAndTheTruthIsCompared) {
   EXPECT_NE(report.find("frames"), std::string::npos);
 }
 
+// Every frame with a model says what view planning is doing: the point it
+// looks at and the head angles sent, or why it stopped.
+TEST_P(ReplayCorpus, JsonShowsViewPlanning) {
+  if (!haveTable()) GTEST_SKIP() << "no shared colour table";
+  const std::string json = replayJson(load(GetParam()));
+  std::size_t frames = 0, with_target = 0, with_view = 0, looking = 0;
+  for (std::size_t at = 0, nl; at < json.size(); at = nl + 1) {
+    nl = json.find('\n', at);
+    if (nl == std::string::npos) nl = json.size();
+    const std::string line = json.substr(at, nl - at);
+    ++frames;
+    if (line.find("\"target\":null") != std::string::npos) continue;
+    ++with_target;
+    const std::size_t v = line.find("\"view\":{\"status\":\"");
+    if (v == std::string::npos) continue;
+    ++with_view;
+    const std::string looking_key = "\"view\":{\"status\":\"looking\"";
+    if (line.compare(v, looking_key.size(), looking_key) == 0) {
+      ++looking;
+      EXPECT_NE(line.find("\"point\":\"", v), std::string::npos) << line;
+      EXPECT_NE(line.find("\"head_rad\":[", v), std::string::npos) << line;
+    }
+    EXPECT_NE(line.find("\"unseeable\":{", v), std::string::npos) << line;
+  }
+  EXPECT_GT(with_target, 0u) << frames << " frames";
+  EXPECT_EQ(with_view, with_target);
+  EXPECT_GT(looking, 0u) << "the replay's view planning never looked";
+}
+
 INSTANTIATE_TEST_SUITE_P(Sim, ReplayCorpus, testing::Values("demo_2s.hlog", "goto_front_2s.hlog"));
 
 TEST(ImageSequence, BadIndexLinesAreReportedWithFileAndLine) {

@@ -3,7 +3,7 @@
 // box close and wide, box off to one side near the pan limit), the fraction
 // the head completes, head moves needed, time to complete, final errors.
 //
-//   bench_viewplan [N] [first_seed]
+//   bench_viewplan [N] [first_seed] [only_seed]   (only_seed: run that one start of the N)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   using namespace hakobu;
   const int n = argc > 1 ? std::atoi(argv[1]) : 12;
   const std::uint64_t seed0 = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  const std::uint64_t only = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 0;
   static const char* kKinds[3] = {"one end out", "close and wide", "side, near pan limit"};
   struct Acc {
     int runs = 0, complete = 0, partial = 0, wrong_orientation = 0;
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   } acc[4];
   for (int i = 0; i < n; ++i) {
     const int kind = i % 3;
+    if (only && seed0 + static_cast<std::uint64_t>(i) != only) continue;
     const viewplan::Start s = viewplan::randomStart(seed0 + static_cast<std::uint64_t>(i), kind);
     viewplan::RunOptions o;
     o.seed = seed0 + static_cast<std::uint64_t>(i);

@@ -182,6 +182,48 @@ Outcome run(const Start& s, const RunOptions& o) {
                   p.target_ego.x, p.target_ego.y, p.head.tilt_rad, p.head.pan_rad, p.head.nod_rad, h.tilt, h.pan, h.nod,
                   stack.cognition.counters().looks, stack.cognition.counters().look_timeouts);
     }
+    if (trace) {
+      // The side colour's regions in the latest frame and whether a side
+      // segment came out of it: why an intersection is (not) seen.
+      const vision::SegmentBuffers& sb = stack.vision.segmentation();
+      const std::uint8_t side = stack.roles.colour[static_cast<int>(vision::LineRole::kSide)];
+      const msg::LineSet& ls = stack.vision.lastLineSet();
+      int side_segments = 0;
+      for (std::uint32_t i = 0; i < ls.num_segments && i < msg::LineSet::kMaxSegments; ++i) {
+        if (ls.segments[i].color == side) ++side_segments;
+      }
+      std::printf("  t %.1f frame %u: %d side segments; side regions:", simulation.timeS(), ls.frame_number,
+                  side_segments);
+      for (std::uint16_t r = sb.first_of_color[side]; r != vision::Run::kNone; r = sb.regions[r].next_of_color) {
+        const vision::Region& g = sb.regions[r];
+        if (g.area < 4) continue;
+        std::printf(" [area %u box %u..%u x %u..%u]", g.area, g.x_min, g.x_max, g.y_min, g.y_max);
+      }
+      std::printf("\n");
+      if (std::getenv("HAKOBU_VIEWPLAN_ASCII")) {
+        // The class image around the largest side region, one character a pixel.
+        std::uint16_t best = vision::Run::kNone;
+        for (std::uint16_t r = sb.first_of_color[side]; r != vision::Run::kNone; r = sb.regions[r].next_of_color) {
+          if (best == vision::Run::kNone || sb.regions[r].area > sb.regions[best].area) best = r;
+        }
+        if (best != vision::Run::kNone) {
+          const vision::Region& g = sb.regions[best];
+          for (int y = std::max(0, g.y_min - 6); y <= std::min(sb.height - 1, g.y_max + 6); ++y) {
+            std::printf("    ");
+            for (int x = std::max(0, g.x_min - 10); x <= std::min(sb.width - 1, g.x_max + 10); ++x) {
+              const std::uint8_t c = sb.classAt(x, y);
+              std::printf("%c", c == 0 ? '.' : c < 10 ? static_cast<char>('0' + c) : static_cast<char>('a' + c - 10));
+            }
+            std::printf("\n");
+          }
+          for (std::uint32_t i = 0; i < ls.num_segments && i < msg::LineSet::kMaxSegments; ++i) {
+            const msg::LineSegment& l = ls.segments[i];
+            std::printf("    segment colour %u: %.1f %.1f - %.1f %.1f width %.1f flags %u\n", l.color, l.x1_q8 / 256.0,
+                        l.y1_q8 / 256.0, l.x2_q8 / 256.0, l.y2_q8 / 256.0, l.width_q8 / 256.0, l.flags);
+          }
+        }
+      }
+    }
     const vision::TargetEstimate& m = stack.cognition.tracker().model();
     bool all = m.present;
     for (int i = 0; i < vision::kNumFeatures && all; ++i) all = m.points[i].valid;
@@ -280,6 +322,10 @@ Outcome run(const Start& s, const RunOptions& o) {
     std::snprintf(buf, sizeof buf, "\n    model centre %.1f %.1f heading %.2f deg length %.1f width %.1f; truth %.1f %.1f %.2f deg %.1f %.1f",
                   m.centre.x, m.centre.y, m.heading_rad / kDeg, m.length_mm, m.width_mm, g.box_x_mm, g.box_y_mm,
                   g.box_theta_rad / kDeg, g.box_width_mm, g.box_length_mm);
+    out.text += buf;
+  }
+  if (p.side_aspect > 0) {
+    std::snprintf(buf, sizeof buf, "; side line predicted %.1f:1, %.0f px", p.side_aspect, p.side_px);
     out.text += buf;
   }
   for (int i = 0; i < vision::kNumFeatures; ++i) {

@@ -214,6 +214,36 @@ std::string frameJson(const FrameResult& r, const Replayer& rp) {
                   b.points[i][0], b.points[i][1], t.points[i].valid ? "true" : "false");
     out += buf;
   }
+  // View planning: the point looked at and the head sent there, or why it
+  // stopped, and each point it gave up on with the reason.
+  std::snprintf(buf, sizeof buf, "},\"view\":{\"status\":\"%s\",\"looks\":%u",
+                msg::viewStatusText(t.view_status), static_cast<unsigned>(t.looks));
+  out += buf;
+  if (t.view_status == 1 && t.view_point < msg::TargetModel::kNumPoints) {
+    double look[2];
+    const double c = std::cos(r.odometry.theta_rad), sn = std::sin(r.odometry.theta_rad);
+    const double dx = t.look_x_mm - r.odometry.x_mm, dy = t.look_y_mm - r.odometry.y_mm;
+    look[0] = c * dx + sn * dy;   // body frame, as the points above
+    look[1] = -sn * dx + c * dy;
+    std::snprintf(buf, sizeof buf,
+                  ",\"point\":\"%s\",\"look_x_mm\":%.1f,\"look_y_mm\":%.1f,\"head_rad\":[%.4f,%.4f,%.4f]",
+                  kPointNames[t.view_point], look[0], look[1], static_cast<double>(t.head_tilt_rad),
+                  static_cast<double>(t.head_pan_rad), static_cast<double>(t.head_nod_rad));
+    out += buf;
+  }
+  out += ",\"unseeable\":{";
+  bool first = true;
+  for (int i = 0; i < msg::TargetModel::kNumPoints; ++i) {
+    if (!(t.unseeable >> i & 1u)) continue;
+    std::snprintf(buf, sizeof buf, "%s\"%s\":\"%s\"", first ? "" : ",", kPointNames[i], msg::viewWhyText(t.why[i]));
+    out += buf;
+    first = false;
+  }
+  out += "}";
+  if (t.side_aspect_x10) {
+    std::snprintf(buf, sizeof buf, ",\"side_aspect\":%.1f", t.side_aspect_x10 / 10.0);
+    out += buf;
+  }
   out += "}}}";
   return out;
 }
