@@ -60,6 +60,14 @@ double support(const Box& b, double a) {
   return std::fabs(0.5 * b.size_x_mm * std::cos(a)) + std::fabs(0.5 * b.size_y_mm * std::sin(a));
 }
 
+// Bounds of the odometry errors the Pilot learns from the box as a landmark:
+// a fit beyond them is noise (the walk's heading error wanders, it is not a
+// constant), and it is extrapolated over every stroke.  The walk
+// calibration's residuals: about 8 % on turns and 0.13 mrad/mm of heading
+// drift walking straight (0.02 rad/s at 150 mm/s).
+constexpr double kMaxTurnScaleError = 0.1;
+constexpr double kMaxDriftRadPerMm = 0.0002;
+
 // Offset classes of PushToPose: fractions of the usable half face.
 constexpr double kOffsetFraction[5] = {-1.0, -0.55, 0.0, 0.55, 1.0};
 
@@ -591,12 +599,12 @@ void Pilot::decide(std::uint64_t now) {
       if (sxx_ > 400.0 * 400.0) odo_scale_ = clampd(sxy_ / sxx_, 0.8, 1.25);
       const double det = h_aa_ * h_dd_ - h_ad_ * h_ad_;
       if (h_n_ >= 4 && h_aa_ > 1.0 && h_dd_ > 600.0 * 600.0 && det > 0.05 * h_aa_ * h_dd_) {
-        turn_scale_ = 1.0 + clampd((h_ae_ * h_dd_ - h_de_ * h_ad_) / det, -0.2, 0.2);
-        drift_rad_per_mm_ = clampd((h_de_ * h_aa_ - h_ae_ * h_ad_) / det, -0.0005, 0.0005);
+        turn_scale_ = 1.0 + clampd((h_ae_ * h_dd_ - h_de_ * h_ad_) / det, -kMaxTurnScaleError, kMaxTurnScaleError);
+        drift_rad_per_mm_ = clampd((h_de_ * h_aa_ - h_ae_ * h_ad_) / det, -kMaxDriftRadPerMm, kMaxDriftRadPerMm);
       } else if (h_n_ >= 3 && h_dd_ > 500.0 * 500.0) {
         // Too little turning seen to tell the two apart: the drift alone,
         // with the turn scale as it stands.
-        drift_rad_per_mm_ = clampd((h_de_ - (turn_scale_ - 1.0) * h_ad_) / h_dd_, -0.0005, 0.0005);
+        drift_rad_per_mm_ = clampd((h_de_ - (turn_scale_ - 1.0) * h_ad_) / h_dd_, -kMaxDriftRadPerMm, kMaxDriftRadPerMm);
       }
     }
     world_from_odom_ = box_world_ * box_.pose.inverse();
@@ -882,7 +890,7 @@ void Pilot::decidePush(std::uint64_t now) {
   // A translation push holds the box's heading: when it has turned (the
   // walk's heading drift carries the box with the chest), push off the
   // centre line to turn it back over this stroke.
-  if (R == 0.0f && std::fabs(rot) > 0.5 * tol_r) {
+  if (R == 0.0f && std::fabs(rot) > tol_r) {
     prim.offset_mm = rotationOffset(prim, travel, -rot);
     start_obj += (prim.offset_mm - left.dot(start_obj)) * left;
     resp = push_adapt_.apply(pilot::predictPush(box_, prim, fp_));
