@@ -112,6 +112,38 @@ void VisionObject::onSensor(const msg::SensorFrame& f) {
     else
       ++counters_.sensor_out_of_order;
   }
+  releaseCovered();
+}
+
+void VisionObject::publish(msg::LineSet& out) {
+  std::int32_t joints[ers7::kNumJoints];
+  switch (history_.at(out.timestamp_us, joints)) {
+    case JointHistory::Fit::kInterpolated: break;
+    case JointHistory::Fit::kExtrapolated: ++counters_.exposure_extrapolated; break;
+    case JointHistory::Fit::kEmpty: ++counters_.exposure_without_sensor; break;
+  }
+  for (std::size_t j = 0; j < ers7::kNumHeadJoints; ++j) out.head_urad[j] = joints[j];
+  for (std::size_t j = 0; j < ers7::kNumLegs * ers7::kJointsPerLeg; ++j)
+    out.leg_urad[j] = joints[ers7::kNumHeadJoints + j];
+  if (&out != &last_) std::memcpy(&last_, &out, sizeof last_);
+  if (lines_.connected() && !lines_.send(last_)) ++counters_.lines_refused;
+}
+
+void VisionObject::releaseCovered() {
+  while (held_count_ > 0 && held_[held_head_].timestamp_us <= history_.newestUs()) {
+    publish(held_[held_head_]);
+    held_head_ = (held_head_ + 1) % kMaxHeld;
+    --held_count_;
+  }
+}
+
+void VisionObject::flushPending() {
+  while (held_count_ > 0) {
+    ++counters_.exposure_forced;
+    publish(held_[held_head_]);
+    held_head_ = (held_head_ + 1) % kMaxHeld;
+    --held_count_;
+  }
 }
 
 void VisionObject::onImage(const msg::CameraFrame& frame) {
@@ -120,7 +152,7 @@ void VisionObject::onImage(const msg::CameraFrame& frame) {
     return;
   }
   ++counters_.frames;
-  msg::LineSet& out = last_;
+  msg::LineSet& out = work_;
   // Runs and regions only of the classes lines are looked for in.
   seg_.run_classes = config_.lines.color_mask;
   const std::uint32_t c0 = cost();
@@ -135,15 +167,6 @@ void VisionObject::onImage(const msg::CameraFrame& frame) {
 
   out.frame_number = frame.frame_number;
   out.timestamp_us = frame.timestamp_us;
-  std::int32_t joints[ers7::kNumJoints];
-  switch (history_.at(frame.timestamp_us, joints)) {
-    case JointHistory::Fit::kInterpolated: break;
-    case JointHistory::Fit::kExtrapolated: ++counters_.exposure_extrapolated; break;
-    case JointHistory::Fit::kEmpty: ++counters_.exposure_without_sensor; break;
-  }
-  for (std::size_t j = 0; j < ers7::kNumHeadJoints; ++j) out.head_urad[j] = joints[j];
-  for (std::size_t j = 0; j < ers7::kNumLegs * ers7::kJointsPerLeg; ++j)
-    out.leg_urad[j] = joints[ers7::kNumHeadJoints + j];
   out.cost_lookup = c1 - c0;
   out.cost_runs = c2 - c1;
   out.cost_regions = c3 - c2;
@@ -152,7 +175,25 @@ void VisionObject::onImage(const msg::CameraFrame& frame) {
   counters_.segments_dropped += out.dropped_segments;
   counters_.runs_dropped += seg_.runs_dropped;
   counters_.regions_dropped += seg_.regions_dropped;
-  if (lines_.connected() && !lines_.send(out)) ++counters_.lines_refused;
+  // Older held frames first: publication stays in frame order.
+  releaseCovered();
+  const std::uint64_t newest = history_.newestUs();
+  const bool wait = config_.sensor_wait_us > 0 && history_.size() > 0 && out.timestamp_us > newest &&
+                    out.timestamp_us - newest <= config_.sensor_wait_us;
+  if (!wait) {
+    flushPending();   // (their exposures are older than this one's)
+    publish(out);
+    return;
+  }
+  if (held_count_ == kMaxHeld) {   // the oldest waited two camera periods: out it goes
+    ++counters_.exposure_forced;
+    publish(held_[held_head_]);
+    held_head_ = (held_head_ + 1) % kMaxHeld;
+    --held_count_;
+  }
+  std::memcpy(&held_[(held_head_ + held_count_) % kMaxHeld], &out, sizeof out);
+  ++held_count_;
+  ++counters_.exposure_held;
 }
 
 }  // namespace hakobu::vision

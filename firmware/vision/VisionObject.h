@@ -10,6 +10,16 @@
 // two motion frames around it, from the sensor history), per-stage costs,
 // and up to LineSet::kMaxSegments segments (most pixels first).
 //
+// Exposure newer than the newest joint sample (the sensor frame that holds
+// it has not arrived yet): with VisionConfig::sensor_wait_us 0 the newest
+// sample's angles are used (stale while the head moves; counted as
+// extrapolated).  With sensor_wait_us > 0 a frame whose exposure is at most
+// that far past the newest sample is held (its lines already extracted, at
+// most kMaxHeld frames, no copy of the image) and published as soon as a
+// sensor frame reaches its exposure, with the interpolated angles; a held
+// frame that a newer one pushes out of the hold, or flushPending(), goes
+// out with the newest angles (counted).  Publication order is frame order.
+//
 // Costs come from a CostMeter: any running counter (host ns, or guest
 // instructions in a benchmark); by default the runtime clock in ns (us
 // resolution).  Without a colour table, frames are counted and dropped.
@@ -31,7 +41,16 @@ namespace hakobu::vision {
 
 struct VisionConfig {
   LineParams lines;
+  // How far (us) an exposure may be past the newest joint sample for its
+  // LineSet to wait for the sensor frame covering it; 0: never wait.  The
+  // simulator's stack sets kSensorWaitUs; the replay harness reads each
+  // frame's lines synchronously and keeps 0.
+  std::uint32_t sensor_wait_us = 0;
 };
+
+// Two sensor messages: the one holding the exposure arrives within one.
+constexpr std::uint32_t kSensorWaitUs = 2 * ers7::kFramesPerSensorMessage * ers7::kMotionFramePeriodUs;
+
 
 struct VisionCounters {
   std::uint32_t frames = 0;               // camera frames processed
@@ -41,6 +60,8 @@ struct VisionCounters {
   std::uint32_t sensor_out_of_order = 0;  // motion frames older than the newest (ignored)
   std::uint32_t exposure_extrapolated = 0;// exposure outside the history: nearest frame used
   std::uint32_t exposure_without_sensor = 0;  // no sensor frame yet: zero angles
+  std::uint32_t exposure_held = 0;        // frames held for the sensor frame of their exposure
+  std::uint32_t exposure_forced = 0;      // held frames sent before it came (newest angles)
   std::uint32_t runs_dropped = 0;         // segmentation capacity overflows (runs)
   std::uint32_t regions_dropped = 0;
   std::uint32_t segments_dropped = 0;     // beyond LineSet::kMaxSegments or line capacity
@@ -60,6 +81,8 @@ class JointHistory {
   enum class Fit : std::uint8_t { kInterpolated, kExtrapolated, kEmpty };
   Fit at(std::uint64_t t_us, std::int32_t (&joints)[ers7::kNumJoints]) const;
   std::size_t size() const { return size_; }
+  // Time of the newest sample (0 when empty).
+  std::uint64_t newestUs() const { return size_ ? get(size_ - 1).t_us : 0; }
 
  private:
   struct Sample {
@@ -91,13 +114,23 @@ class VisionObject : public hal::Object {
   const VisionCounters& counters() const { return counters_; }
   const SegmentBuffers& segmentation() const { return seg_; }
   const LineBuffers& lineBuffers() const { return lines_buf_; }
+  // The last LineSet published (held frames are not in it yet).
   const msg::LineSet& lastLineSet() const { return last_; }
   const JointHistory& jointHistory() const { return history_; }
+  std::size_t heldFrames() const { return held_count_; }
+  // Publishes the held frames now, with the newest angles (end of a stream).
+  void flushPending();
+
+  static constexpr std::size_t kMaxHeld = 2;
 
  private:
   void onImage(const msg::CameraFrame& frame);
   void onSensor(const msg::SensorFrame& frame);
   std::uint32_t cost();
+  // Stamps the joint angles at the exposure and publishes.
+  void publish(msg::LineSet& out);
+  // Publishes the held frames whose exposure the history now covers.
+  void releaseCovered();
 
   // Ports in stub.cfg order.
   hal::Subject<msg::LineSet> lines_{this, "Lines"};
@@ -114,7 +147,11 @@ class VisionObject : public hal::Object {
   JointHistory history_;
   SegmentBuffers seg_;
   LineBuffers lines_buf_;
+  msg::LineSet work_{};
   msg::LineSet last_{};
+  msg::LineSet held_[kMaxHeld] = {};   // ring, oldest at held_head_
+  std::size_t held_head_ = 0;
+  std::size_t held_count_ = 0;
   VisionCounters counters_;
 };
 

@@ -10,7 +10,7 @@ foreach(f lines_test.cpp digest_test.cpp)
 endforeach()
 hakobu_portable_test(vision_test SOURCES ${vision_test_sources} DEPS hakobu_vision)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vision_object_test.cpp AND TARGET hakobu_vision_object)
-  hakobu_portable_test(vision_object_test SOURCES vision_object_test.cpp render.cpp alloc_count.cpp
+  hakobu_portable_test(vision_object_test SOURCES vision_object_test.cpp vision_object_head_test.cpp render.cpp alloc_count.cpp
                        DEPS hakobu_vision_object hakobu_config)
   if(HAKOBU_SANITIZE)
     # The object is robot code, built without RTTI: UBSan's vptr checks
