@@ -37,6 +37,9 @@ Stack::Stack(const StackOptions& o) {
 }
 
 void Stack::addTo(Simulation& sim) {
+  // In the closed loop each LineSet waits for the sensor frame covering its
+  // exposure: the head angles are those at exposure while the head moves.
+  vision.config().sensor_wait_us = vision::kSensorWaitUs;
   sim.add(vision);
   sim.add(cognition);
   sim.add(locomotion);
