@@ -255,6 +255,7 @@ void TargetTracker::reset() {
   published_ = TargetEstimate{};
   for (Acc& a : acc_) a = Acc{};
   heading_c_ = heading_s_ = 0;
+  width_sum_ = width_w_ = 0;
   views_ = 0;
   flips_in_row_ = outliers_in_row_ = 0;
   for (std::uint8_t& r : point_rejects_) r = 0;
@@ -286,6 +287,7 @@ void TargetTracker::start(const TargetEstimate& v, const PoseSigma& sigma) {
       acc_[i].swp = w * f.p;
     }
   }
+  addMeasures(v);
   const float w = headingWeight(v);
   heading_c_ = w * std::cos(v.heading_rad);
   heading_s_ = w * std::sin(v.heading_rad);
@@ -365,6 +367,29 @@ void TargetTracker::mergePoint(FeatureId id, const Feature& f) {
   }
 }
 
+void TargetTracker::addMeasures(const TargetEstimate& v) {
+  // The width a view measured, weighted by its lines' precision.
+  auto var = [&](FeatureId id) {
+    const float f = std::fmax(v.points[id].sigma_mm, params_.min_sigma_mm);
+    return f * f;
+  };
+  if (v.width_known) {
+    float sf = 0, sb = 0;
+    int nf = 0, nb = 0;
+    for (FeatureId id : {kFrontLeft, kFrontRight, kFrontIntersection}) {
+      if (v.points[id].seen) { sf += var(id); ++nf; }
+    }
+    for (FeatureId id : {kBackLeft, kBackRight, kBackIntersection}) {
+      if (v.points[id].seen) { sb += var(id); ++nb; }
+    }
+    if (nf && nb) {
+      const float w = 1.0f / std::fmax(sf / (nf * nf) + sb / (nb * nb), 1.0f);
+      width_sum_ += w * v.width_mm;
+      width_w_ += w;
+    }
+  }
+}
+
 void TargetTracker::mergeAligned(const TargetEstimate& v) {
   flips_in_row_ = 0;
   outliers_in_row_ = 0;
@@ -373,6 +398,7 @@ void TargetTracker::mergeAligned(const TargetEstimate& v) {
   for (int i = 0; i < kNumFeatures; ++i) {
     if (v.points[i].seen) mergePoint(static_cast<FeatureId>(i), v.points[i]);
   }
+  addMeasures(v);
   const float w = headingWeight(v);
   heading_c_ += w * std::cos(v.heading_rad);
   heading_s_ += w * std::sin(v.heading_rad);
@@ -588,6 +614,16 @@ void TargetTracker::finish() {
   // pose-dependent errors into the direction between them); recomputed,
   // as a flip above turned the sums.
   model_.heading_rad = std::atan2(heading_s_, heading_c_);
+  // The width as the views measured it within one image (the two lines'
+  // spacing), averaged by precision: lines seen in one image share the
+  // head pose's projection error, which cancels in their spacing; lines
+  // merged from different head poses do not.  (The length stays the merged
+  // ends': a view's length is biased short by its ends, the merged ends'
+  // never-shrink rule is not; measured on the corpus and the spread.)
+  if (width_w_ > 0) {
+    model_.width_mm = width_sum_ / width_w_;
+    model_.width_known = true;
+  }
 }
 
 }  // namespace hakobu::vision

@@ -121,6 +121,7 @@ class TargetTracker {
   void publish();
   MergeResult outlier(const TargetEstimate& v_odo, const PoseSigma& sigma);
   void mergeAligned(const TargetEstimate& v_anchor);
+  void addMeasures(const TargetEstimate& v);
   void mergePoint(FeatureId id, const Feature& f);
   void flipModel();
   void finish();
@@ -142,6 +143,8 @@ class TargetTracker {
   std::uint32_t rebases_ = 0;
   Acc acc_[kNumFeatures];
   float heading_c_ = 0, heading_s_ = 0;   // weighted sum of heading unit vectors
+  // Weighted sum of the widths views measured (in one image).
+  float width_sum_ = 0, width_w_ = 0;
   std::uint32_t views_ = 0, rebuilds_ = 0, rejected_ = 0, rejected_points_ = 0;
   int flips_in_row_ = 0, outliers_in_row_ = 0;
   std::uint8_t point_rejects_[kNumFeatures] = {};   // consecutive outliers per point

@@ -28,7 +28,7 @@ struct RunOptions {
   double max_s = 12;        // simulated seconds at most
   std::uint64_t seed = 1;
   bool render = true;
-  double tape_top_mm = 2;   // the simulator's tape surface above the box top (see run())
+  double tape_top_mm = 0;   // the simulator's tape surface above the box top (0.3 mm thin tape: none; see run())
 };
 
 // What one run showed, scored against the simulator's ground truth.

@@ -149,6 +149,35 @@ Summary summarize(const std::vector<ModelScore>& v) {
   return s;
 }
 
+PairedSummary comparePerLog(const std::vector<ModelScore>& views, const std::vector<ModelScore>& merged) {
+  PairedSummary out;
+  auto pair = [&](Paired* p, const std::function<bool(const ModelScore&)>& known,
+                  const std::function<double(const ModelScore&)>& err) {
+    std::vector<double> me, se;
+    for (const ModelScore& m : merged) {
+      if (!known(m)) continue;
+      std::vector<double> v;
+      for (const ModelScore& s : views)
+        if (s.log == m.log && known(s)) v.push_back(err(s));
+      if (v.empty()) continue;
+      const double single = quantile(v, 0.5);
+      me.push_back(err(m));
+      se.push_back(single);
+      if (err(m) <= single) ++p->wins;
+    }
+    p->n = me.size();
+    p->merged_med = quantile(me, 0.5);
+    p->single_med = quantile(se, 0.5);
+  };
+  pair(&out.length, [](const ModelScore& s) { return s.length_known; },
+       [](const ModelScore& s) { return std::fabs(s.length_err_mm); });
+  pair(&out.width, [](const ModelScore& s) { return s.width_known; },
+       [](const ModelScore& s) { return std::fabs(s.width_err_mm); });
+  pair(&out.heading, [](const ModelScore& s) { return s.resolved; },
+       [](const ModelScore& s) { return s.heading_err_deg; });
+  return out;
+}
+
 void CogEval::addLog(const std::vector<std::uint8_t>& bytes, const std::string& name, const ReplayOptions& options) {
   const int log = static_cast<int>(logs_);
   ReplayOptions o = options;
@@ -232,6 +261,15 @@ std::string CogEval::report() const {
                 fmt(sm.length_med, 2).c_str(), fmt(sv.length_med, 2).c_str(), fmt(sm.width_med, 2).c_str(),
                 fmt(sv.width_med, 2).c_str(), fmt(sm.heading_med, 3).c_str(), fmt(sv.heading_med, 3).c_str(),
                 fmt(sm.centre_med, 1).c_str(), fmt(sv.centre_med, 1).c_str());
+  o << buf;
+  const PairedSummary ps = comparePerLog(views_, merged_);
+  std::snprintf(buf, sizeof buf,
+                "merged vs the look-around's own median single view (medians over logs; merged at least as good in): "
+                "length %s vs %s mm (%zu of %zu), width %s vs %s mm (%zu of %zu), orientation %s vs %s deg (%zu of %zu)\n",
+                fmt(ps.length.merged_med, 2).c_str(), fmt(ps.length.single_med, 2).c_str(), ps.length.wins, ps.length.n,
+                fmt(ps.width.merged_med, 2).c_str(), fmt(ps.width.single_med, 2).c_str(), ps.width.wins, ps.width.n,
+                fmt(ps.heading.merged_med, 3).c_str(), fmt(ps.heading.single_med, 3).c_str(), ps.heading.wins,
+                ps.heading.n);
   o << buf;
   if (sm.height_n) {
     std::snprintf(buf, sizeof buf, "measured height: %zu of %zu merged models, median |error| %s mm\n", sm.height_n,

@@ -56,6 +56,19 @@ struct Summary {
 };
 Summary summarize(const std::vector<ModelScore>& s);
 
+// Each look-around's merged model against that look-around's own single
+// views (the same scene, box and robot pose): per log with both, the merged
+// |error| and the median single-view |error|; the medians of both over the
+// logs, and in how many logs merged was at least as good.
+struct Paired {
+  std::size_t n = 0, wins = 0;
+  double merged_med = 0, single_med = 0;
+};
+struct PairedSummary {
+  Paired length, width, heading;
+};
+PairedSummary comparePerLog(const std::vector<ModelScore>& views, const std::vector<ModelScore>& merged);
+
 class CogEval {
  public:
   // Replays one log; throws std::runtime_error naming it.

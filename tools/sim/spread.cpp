@@ -19,10 +19,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kGapS = 0.13;   // frames dropped after a head move (the jump, then sensor frames catching up)
 constexpr double kFirstS = 0.02;
-// The simulated tape is a box geom centred 1 mm above the box top, 1 mm
-// half-thick (mjcf.cpp): its surface, which the camera sees and the spec's
-// height must name, is 2 mm above the box.  (Real tape: ~0.1 mm.)
-constexpr double kTapeTopAboveBoxMm = 2.0;
 
 struct Rng {
   std::uint64_t s;
@@ -120,11 +116,12 @@ SpreadScene makeScene(int index, bool push, const SpreadOptions& o, Rng& rng) {
     << "\"lighting\":{\"sun_azimuth_deg\":" << sun_az * 180 / kPi << ",\"sun_elevation_deg\":" << sun_el * 180 / kPi
     << "}}";
   s.scenario = parseScenario(j.str(), std::string("spread scene ") + name);
-  // The lines are what is measured: give the height of their surface.
+  // The box's own height: the simulated tape is 0.3 mm thick (mjcf.cpp), as
+  // thin as the spec can ignore.
   {
     std::ostringstream spec;
     spec.precision(10);
-    spec << "{\"height_mm\":" << s.height_mm + kTapeTopAboveBoxMm << ",\"front\":\"pink\",\"back\":\"blue\","
+    spec << "{\"height_mm\":" << s.height_mm << ",\"front\":\"pink\",\"back\":\"blue\","
          << "\"side\":\"yellow\",\"tape_width_mm\":20,\"end_inset_mm\":10,\"edge_inset_mm\":5}";
     s.scenario.target_spec_json = spec.str();
   }
