@@ -42,21 +42,40 @@ struct WalkParams {
   // Stance: the left paws' neutral points in the body frame (right: y negated).
   // The body pitches nose-down by atan((rear - front height) / length) so
   // the head camera looks over the paws at the floor ahead.
-  double front_x_mm = 70.0, rear_x_mm = -60.0;
-  double paw_y_mm = 80.0;
-  double front_height_mm = 110.0, rear_height_mm = 115.0;   // shoulder/hip above the paw
+  // The paws' midpoint in x (19.5 mm) is over the centre of mass (the head
+  // and chest put it 19.5 mm ahead of the body origin in the simulator's
+  // model, tools/sim/legged.h; ERS7.md gives only the total mass), so the
+  // diagonal pair a trot stands on carries the body without tipping it onto
+  // a swinging paw; the long base (151 mm) and the low swing (6 mm) keep the
+  // rocking that is left from catching the floor.  The paws stand 85 mm out
+  // so that a front paw swept inward by a turn reversing mid-stance stays
+  // within the elevator's -10 deg (at 80 mm a 60 s full-envelope random
+  // walk hit it).  Measured in the simulator's legged mode (hakobu walk
+  // measure --legged): the paws at 70/-60, 80 mm out with a 10 mm swing
+  // reached 38-88 % of the commanded speeds and turned at 0.5 rad/s when
+  // told to walk straight; this stance reaches 81-112 % (24 of 24 grid
+  // commands within 20 %, no turn when walking straight).
+  double front_x_mm = 95.0, rear_x_mm = -56.0;
+  double paw_y_mm = 85.0;
+  // The heights put the body origin 112.6 mm up and pitch it 2.2 deg nose
+  // down, as the stance before (paws 70/-60 at 110/115 mm): the camera
+  // stands where it stood, so what it sees standing is unchanged.
+  double front_height_mm = 109.05, rear_height_mm = 114.85;   // shoulder/hip above the paw
   double period_s = 0.55;          // one gait cycle (s)
   double duty = 0.5;               // fraction of the cycle a paw is on the ground
-  double lift_mm = 10.0;           // swing height for a full-length step (mm)
+  double lift_mm = 6.0;            // swing height for a full-length step (mm)
   double full_lift_travel_mm = 12.0;   // steps shorter than this lift proportionally less (mm)
   Locus locus = kHalfEllipse;
   double accel_mm_s2 = 400.0;      // executed-velocity slew (mm/s^2)
   double accel_rad_s2 = 6.0;       // (rad/s^2)
   // Envelope: each stance paw's speed relative to the body stays inside the
   // ellipse with these semi-axes (forward-backward, sideways; mm/s).  The
-  // legs reach less far sideways (the elevator's -10 deg limit).
+  // legs reach less far sideways (the elevator's -10 deg limit).  With the
+  // front paws 95 mm ahead a turn moves them mostly sideways: 1.8 rad/s
+  // would need 171 mm/s; 165 keeps the swing inside the joint speed limits
+  // (test_walk_engine's sweep) and lets the walk turn at ~1.5 rad/s.
   double max_paw_speed_x_mm_s = 220.0;
-  double max_paw_speed_y_mm_s = 145.0;
+  double max_paw_speed_y_mm_s = 165.0;
   double rectangle_speed_factor = 0.7; // the rectangle locus carries faster: smaller envelope
   double rectangle_lift_factor = 0.6;  // and rises steeper: lower lift
   double max_stroke_mm = 80.0;     // a paw never strays further than this/2 from neutral (mm)
