@@ -7,10 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "firmware/locomotion/LocomotionObject.h"
 #include "hal/config/errors.h"
 #include "tools/sim/legged.h"
 #include "tools/sim/legged_drive.h"
@@ -28,7 +30,7 @@ constexpr double kDefaultWalkS = 15;
 constexpr double kDefaultWalkS = 60;
 #endif
 
-constexpr double kShare = 0.6;
+constexpr double kShare = 1.0;   // of robot.h's envelope on each axis
 
 double walkSeconds() {
   if (const char* e = std::getenv("HAKOBU_LEGGED_WALK_S")) {
@@ -60,6 +62,83 @@ class SensorTap : public hal::Object {
   void onSensor(const msg::SensorFrame& f) { frames.push_back(f); }
   hal::Observer<msg::SensorFrame> in_{this, "Sensor", &SensorTap::onSensor, hal::Overflow::kNewestWins, 4};
 };
+
+// Stands in for Cognition: sends one waypoint queue once odometry flows,
+// keeps the last odometry.
+class Planner : public hal::Object {
+ public:
+  Planner() : hal::Object("Cognition") {}
+  msg::WaypointQueue queue{};
+  msg::Odometry last_odo{};
+  std::vector<msg::WaypointStatus> statuses;
+  bool sent = false;
+  void onOdo(const msg::Odometry& o) {
+    last_odo = o;
+    if (!sent) sent = out_.send(queue);
+  }
+  void onStatus(const msg::WaypointStatus& s) { statuses.push_back(s); }
+  hal::Subject<msg::WaypointQueue> out_{this, "Waypoints"};
+  hal::Observer<msg::Odometry> odo_{this, "Odometry", &Planner::onOdo, hal::Overflow::kNewestWins, 4};
+  hal::Observer<msg::WaypointStatus> st_{this, "Status", &Planner::onStatus, hal::Overflow::kReject, 64};
+  void onLines(const msg::LineSet&) {}
+  void onRequest(const msg::PilotRequest&) {}
+  hal::Subject<msg::TargetModel> target_{this, "Target"};
+  hal::Subject<msg::HeadCommand> head_{this, "Head"};
+  hal::Subject<msg::PilotEvent> event_{this, "Event"};
+  hal::Observer<msg::LineSet> lines_{this, "Lines", &Planner::onLines, hal::Overflow::kNewestWins, 2};
+  hal::Observer<msg::PilotRequest> request_{this, "Request", &Planner::onRequest, hal::Overflow::kReject, 4};
+};
+
+struct OdometryError {
+  double position_mm = 0, heading_rad = 0, walked_mm = 0;
+  bool done = false;
+};
+
+// The Locomotion object walks a square-ish path of waypoints in legged mode
+// (with the calibration when given); odometry's final pose against the
+// simulated body's.
+OdometryError walkWaypoints(const control::WalkCalibration* cal) {
+  Simulation s(emptyFloor(), headless(3));
+  locomotion::LocomotionConfig config;
+  config.plan_watchdog_us = 0;   // one queue for the whole walk (the Pilot would refresh it)
+  locomotion::LocomotionObject loco(config);
+  if (cal) loco.setCalibration(*cal, true);
+  Planner planner;
+  planner.queue.queue_id = 1;
+  planner.queue.mode = msg::WaypointQueue::kReplace;
+  auto add = [&planner](std::uint8_t kind, float x, float y, float th) {
+    msg::Waypoint& w = planner.queue.waypoints[planner.queue.num_waypoints++];
+    w = msg::Waypoint{};
+    w.kind = kind;
+    w.x_mm = x;
+    w.y_mm = y;
+    w.theta_rad = th;
+  };
+  add(msg::Waypoint::kEgocentric, 600, 0, 0);
+  add(msg::Waypoint::kTurn, 0, 0, 1.5f);
+  add(msg::Waypoint::kSidestep, 0, -300, 0);
+  add(msg::Waypoint::kEgocentric, -300, 0, 0);
+  add(msg::Waypoint::kTurn, 0, 0, -1.0f);
+  s.add(loco);
+  s.add(planner);
+  s.wire(std::string(HAKOBU_SOURCE_DIR) + "/MS/OPEN-R/MW/CONF/CONNECT.CFG");
+  s.start();
+  const PlanePose start = s.trueRobotPose();
+  s.advance(40.0);
+  s.finish();
+  OdometryError e;
+  EXPECT_LT(s.stats().first_fall_s, 0) << s.stats().first_fall;
+  e.done = planner.sent && !planner.statuses.empty() && planner.statuses.back().state == msg::WaypointStatus::kDone;
+  // The true pose in the frame of the start pose (odometry starts at zero).
+  const PlanePose p = s.trueRobotPose();
+  const double c = std::cos(start.theta_rad), sn = std::sin(start.theta_rad);
+  const double dx = p.x_mm - start.x_mm, dy = p.y_mm - start.y_mm;
+  const double tx = c * dx + sn * dy, ty = -sn * dx + c * dy;
+  e.position_mm = std::hypot(planner.last_odo.x_mm - tx, planner.last_odo.y_mm - ty);
+  e.heading_rad = std::fabs(std::remainder(planner.last_odo.theta_rad - (p.theta_rad - start.theta_rad), 2 * ers7::kPi));
+  e.walked_mm = planner.last_odo.distance_mm;
+  return e;
+}
 
 }  // namespace
 
@@ -146,19 +225,77 @@ TEST(SimLegged, RandomWalkWithoutAFall) {
   const double total = walkSeconds();
   int commands = 0;
   while (s.timeS() < total) {
-    // A new command every 1 to 3 s, within 60 % of the envelope on each axis
-    // (the full envelope falls within a minute with the present gait: see
-    // hakobu walk measure --legged; stand still
-    // now and then).
+    // A new command every 1 to 3 s anywhere in the full envelope (robot.h's
+    // limits on each axis, scaled into the walk's envelope by the engine);
+    // stand still now and then.  The paws must stay reachable through every
+    // change of command (no IK failure).
     control::WalkVelocity v{kShare * uni() * ers7::kMaxForwardMmS, kShare * uni() * ers7::kMaxSidewaysMmS,
                             kShare * uni() * ers7::kMaxTurnRadS};
     if (uni() > 0.8) v = {};
     d.setVelocity(v);
     ++commands;
+    const std::uint32_t ik_before = d.engine().counters().ik_failures;
     s.advance(2.0 + uni());
     ASSERT_LT(s.stats().first_fall_s, 0) << "fell at " << s.stats().first_fall_s << " s: " << s.stats().first_fall;
+    EXPECT_EQ(d.engine().counters().ik_failures, ik_before)
+        << "IK failed walking " << v.vx_mm_s << " " << v.vy_mm_s << " " << v.omega_rad_s << " at " << s.timeS() << " s";
   }
   EXPECT_GT(commands, static_cast<int>(total / 3.5));
   EXPECT_EQ(s.stats().fallen_frames, 0u);
   EXPECT_EQ(d.engine().counters().ik_failures, 0u);
+}
+
+// The measured speeds become a calibration table (hakobu walk measure
+// --legged --out writes the same), the table is loaded as sim::Stack loads
+// it (loadLeggedCalibration), and the Locomotion object's odometry through
+// it ends nearer the simulated body than without it.
+TEST(SimLegged, LoadedCalibrationTableShrinksTheOdometryError) {
+  std::vector<control::WalkVelocity> grid;
+  for (double k : {0.25, 0.5, 1.0})
+    for (double sg : {1.0, -1.0}) {
+      grid.push_back({sg * k * ers7::kMaxForwardMmS, 0, 0});
+      grid.push_back({0, sg * k * ers7::kMaxSidewaysMmS, 0});
+      grid.push_back({0, 0, sg * k * ers7::kMaxTurnRadS});
+    }
+  MeasureOptions mo;
+  const std::vector<LeggedMeasurement> rows = measureLegged(grid, mo);
+  const std::string path = testing::TempDir() + "/legged3fsr.txt";
+  std::string err;
+  ASSERT_TRUE(writeLeggedCalibrationTable(path, rows, &err)) << err;
+  control::WalkCalFitReport rep;
+  const control::WalkCalibration cal = loadLeggedCalibration(path, &rep);
+  EXPECT_FALSE(cal.isIdentity());
+  for (int a = 0; a < control::kNumWalkAxes; ++a) EXPECT_LE(rep.rms_calibrated[a], rep.rms_uncalibrated[a]) << a;
+
+  const OdometryError raw = walkWaypoints(nullptr);
+  const OdometryError fitted = walkWaypoints(&cal);
+  std::printf("odometry against the simulated body after %.0f mm and 2.5 rad of turns: without the table "
+              "%.1f mm %.2f deg, with it %.1f mm %.2f deg\n",
+              fitted.walked_mm, raw.position_mm, raw.heading_rad * 180 / ers7::kPi, fitted.position_mm,
+              fitted.heading_rad * 180 / ers7::kPi);
+  EXPECT_TRUE(raw.done);
+  EXPECT_TRUE(fitted.done);
+  EXPECT_GT(fitted.walked_mm, 1000);
+  EXPECT_LT(fitted.position_mm + 100 * fitted.heading_rad, 0.7 * (raw.position_mm + 100 * raw.heading_rad));
+  EXPECT_LT(fitted.position_mm, 0.05 * fitted.walked_mm);
+}
+
+TEST(SimLegged, BadCalibrationTablesAreNamed) {
+  const std::string path = testing::TempDir() + "/bad-legged.txt";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_TRUE(f);
+  std::fprintf(f, "# header\n100 0 0 110 0 0\n90 0 x 100 0 0\n");
+  std::fclose(f);
+  try {
+    loadLeggedCalibration(path);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad-legged.txt:3: field 3"), std::string::npos) << e.what();
+  }
+  try {
+    loadLeggedCalibration(testing::TempDir() + "/no-such-table.txt");
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no-such-table.txt: cannot read"), std::string::npos) << e.what();
+  }
 }

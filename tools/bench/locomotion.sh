@@ -4,8 +4,9 @@
 # commanded-versus-achieved table with the envelope sweep (joint speed use,
 # clipping), the walk engine in the simulator's legged mode (commanded
 # versus achieved from the simulated body, as ratios; the calibration table
-# build/bench/legged3fsr.txt) and the legged mode's simulation speed
-# beside the kinematic mode's.  Writes build/bench/locomotion.json.
+# build/bench/legged3fsr.txt), the same grid walked compensated by that
+# table (hakobu walk measure --walkcal) and the legged mode's simulation
+# speed beside the kinematic mode's.  Writes build/bench/locomotion.json.
 # Usage: tools/bench/locomotion.sh BUILD_DIR MIPS_DIR
 set -uo pipefail
 BUILD=${1:-build/host}
@@ -36,14 +37,21 @@ echo "--- hakobu walk measure --legged (the walk engine in the simulator's legge
 rc=$?
 if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then status=1; fi
 echo
+echo "--- hakobu walk measure --legged --walkcal build/bench/legged3fsr.txt (compensated by the table just measured)"
+"$bin" walk measure --legged --walkcal build/bench/legged3fsr.txt --json-out build/bench/locomotion-legged-cal.json
+rc=$?
+if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then status=1; fi
+echo
 echo "--- simulator speed, the same machine and run: kinematic mode (walk_square, no rendering)"
 kin=$("$bin" sim --scenario walk_square --no-render --duration 20 2>&1 | grep -o '[0-9.]*x real time per CPU second' | head -1)
 leg=$(grep -o '"sim_s_per_cpu_s":[0-9.]*' build/bench/locomotion-legged.json 2>/dev/null | cut -d: -f2)
 echo "kinematic mode: ${kin:-?}; legged mode (physics, no rendering): ${leg:-?}x real time per CPU second"
 legged=$(cat build/bench/locomotion-legged.json 2>/dev/null)
+legged_cal=$(cat build/bench/locomotion-legged-cal.json 2>/dev/null)
 ellipse=$(cat build/bench/locomotion-ellipse.json 2>/dev/null)
 rectangle=$(cat build/bench/locomotion-rectangle.json 2>/dev/null)
-rm -f build/bench/locomotion-ellipse.json build/bench/locomotion-rectangle.json build/bench/locomotion-legged.json
-echo "{\"calibration\":${cal:-null},\"walk\":{\"ellipse\":${ellipse:-null},\"rectangle\":${rectangle:-null}},\"legged_sim\":${legged:-null}}" \
+rm -f build/bench/locomotion-ellipse.json build/bench/locomotion-rectangle.json build/bench/locomotion-legged.json \
+  build/bench/locomotion-legged-cal.json
+echo "{\"calibration\":${cal:-null},\"walk\":{\"ellipse\":${ellipse:-null},\"rectangle\":${rectangle:-null}},\"legged_sim\":${legged:-null},\"legged_sim_compensated\":${legged_cal:-null}}" \
   > build/bench/locomotion.json
 exit $status

@@ -42,6 +42,8 @@ void usage() {
       "  --no-shadows    the sun casts no shadows (renders about twice as fast)\n"
       "  --legged        legged mode: the effector commands drive the legs' servos and the\n"
       "                  body walks on its paws (also \"locomotion\": \"legged\" in a scenario)\n"
+      "  --legged-walkcal TABLE  the Locomotion object's walk calibration (odometry, and the\n"
+      "                  walk compensated) from a table hakobu walk measure --legged --out wrote\n"
       "  --seed S        noise seed (default 1): same seed, same run, same log\n"
       "  --duration S    simulated seconds (default: the scenario's)\n");
 }
@@ -57,6 +59,7 @@ static int runSim(int argc, char** argv) {
   sim::SimOptions o;
   double duration = -1;
   bool no_shadows = false;
+  std::string legged_walkcal;
   std::string side_by_side, real_frame = std::string(HAKOBU_SHARED_DATA) + "/ers7/frames/frame3.yuv.png";
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -79,6 +82,7 @@ static int runSim(int argc, char** argv) {
     else if (a == "--duration") duration = std::atof(value("--duration").c_str());
     else if (a == "--log-frames-every") o.log_frames_every = std::atoi(value("--log-frames-every").c_str());
     else if (a == "--walkcal") o.walkcal_dir = value("--walkcal");
+    else if (a == "--legged-walkcal") legged_walkcal = value("--legged-walkcal");
     else if (a == "--tm") tm = value("--tm");
     else if (a == "--col") col = value("--col");
     else if (a == "--target-spec") spec_path = value("--target-spec");
@@ -168,6 +172,7 @@ static int runSim(int argc, char** argv) {
     so.col_path = col;
     so.target_spec_json = scenario.target_spec_json;
     so.target_spec_path = spec_path;
+    so.legged_walkcal_path = legged_walkcal;
     sim::Stack stack(so);
     stack.addTo(s);
     std::unique_ptr<console::ConsoleObject> console_obj;

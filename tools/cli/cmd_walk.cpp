@@ -36,7 +36,8 @@ void usage() {
       "usage: hakobu walk calibrate [--walkcal DIR] [--json]\n"
       "       hakobu walk table [--json | --json-out FILE] [--locus ellipse|rectangle]\n"
       "       hakobu walk measure --legged [--quick] [--out TABLE] [--json | --json-out FILE]\n"
-      "                           [--command VX,VY,W] [--params FX,RX,Y,FH,RH,T,LIFT,DUTY] [--trace]\n\n"
+      "                           [--command VX,VY,W] [--params FX,RX,Y,FH,RH,T,LIFT,DUTY[,PAWVY]] [--trace]\n"
+      "                           [--walkcal TABLE]\n\n"
       "calibrate  fits control::WalkCalibration to DIR/final3*.txt (default\n"
       "           ../shared/data/ers7/walkcal) and prints per-axis and per-file residuals,\n"
       "           the fitted gains and the odometry noise fractions they imply.\n"
@@ -49,7 +50,12 @@ void usage() {
       "           the measured speeds as a calibration table (walkcal format, all axes);\n"
       "           --command measures one command (mm/s, mm/s, rad/s) instead of the grid;\n"
       "           --params tries other gait parameters (paw x front/rear, paw y, heights mm,\n"
-      "           period s, lift mm, duty); --trace prints the body pose per step on stderr.\n");
+      "           period s, lift mm, duty, the paws' sideways speed limit mm/s); --trace prints the body pose per step on stderr;\n"
+      "           --walkcal loads a table --out wrote and walks compensated by its fit (the\n"
+      "           commands are then the speeds to achieve, as the Locomotion object does with a\n"
+      "           calibration); the calibration's residuals are printed.\n"
+      "           A row is within 20 %% when every commanded axis is reached to 20 %% and each\n"
+      "           axis not commanded stays under 20 %% of the commanded ones (in units of the limits).\n");
 }
 
 bool readFile(const std::string& path, std::string* out) {
@@ -344,28 +350,9 @@ std::vector<WalkVelocity> measureGrid(bool quick) {
   return g;
 }
 
-bool writeCalibrationTable(const std::string& path, const std::vector<sim::LeggedMeasurement>& rows,
-                           std::string* err) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) {
-    *err = path + ": cannot write";
-    return false;
-  }
-  std::fprintf(f, "# hakobu walk measure --legged: the walk engine in the simulator's legged mode\n");
-  std::fprintf(f, "# measured fwd mm/s, strafe mm/s, turn rad/s; commanded fwd, strafe, turn (walkcal format, all axes)\n");
-  for (const sim::LeggedMeasurement& m : rows) {
-    if (m.fell) continue;
-    std::fprintf(f, "%.3f %.3f %.5f %.3f %.3f %.5f\n", m.achieved.vx_mm_s, m.achieved.vy_mm_s, m.achieved.omega_rad_s,
-                 m.envelope.vx_mm_s, m.envelope.vy_mm_s, m.envelope.omega_rad_s);
-  }
-  const bool ok = std::fclose(f) == 0;
-  if (!ok) *err = path + ": write failed";
-  return ok;
-}
-
 int measure(int argc, char** argv) {
   bool legged = false, quick = false, json = false, trace = false;
-  std::string out_table, json_out, command, params;
+  std::string out_table, json_out, command, params, walkcal;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--legged") legged = true;
@@ -376,6 +363,7 @@ int measure(int argc, char** argv) {
     else if (a == "--command" && i + 1 < argc) command = argv[++i];
     else if (a == "--params" && i + 1 < argc) params = argv[++i];
     else if (a == "--trace") trace = true;
+    else if (a == "--walkcal" && i + 1 < argc) walkcal = argv[++i];
     else {
       std::fprintf(stderr, "hakobu walk measure: unknown argument '%s'\n", a.c_str());
       return 2;
@@ -402,13 +390,27 @@ int measure(int argc, char** argv) {
   WalkParams wp;
   if (!params.empty()) {
     char tail = 0;
-    if (std::sscanf(params.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf%c", &wp.front_x_mm, &wp.rear_x_mm, &wp.paw_y_mm,
-                    &wp.front_height_mm, &wp.rear_height_mm, &wp.period_s, &wp.lift_mm, &wp.duty, &tail) != 8) {
+    const int got = std::sscanf(params.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf%c", &wp.front_x_mm, &wp.rear_x_mm,
+                                &wp.paw_y_mm, &wp.front_height_mm, &wp.rear_height_mm, &wp.period_s, &wp.lift_mm,
+                                &wp.duty, &wp.max_paw_speed_y_mm_s, &tail);
+    if (got != 8 && got != 9) {
       std::fprintf(stderr,
-                   "hakobu walk measure: --params needs eight numbers FX,RX,Y,FH,RH,T,LIFT,DUTY, not '%s'\n",
+                   "hakobu walk measure: --params needs eight or nine numbers FX,RX,Y,FH,RH,T,LIFT,DUTY[,PAWVY], "
+                   "not '%s'\n",
                    params.c_str());
       return 2;
     }
+  }
+  WalkCalibration cal;
+  WalkCalFitReport cal_rep;
+  if (!walkcal.empty()) {
+    try {
+      cal = sim::loadLeggedCalibration(walkcal, &cal_rep);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hakobu walk measure: --walkcal: %s\n", e.what());
+      return 1;
+    }
+    mo.calibration = &cal;
   }
   const std::vector<sim::LeggedMeasurement> rows = sim::measureLegged(grid, mo, wp);
   double sim_s = 0, cpu_s = 0;
@@ -420,20 +422,42 @@ int measure(int argc, char** argv) {
   }
   // A row is within 20 % when every commanded axis (non-zero in the
   // envelope) is reached to 20 % of its value, and the axes not commanded
-  // stay below 20 % of the largest commanded one in units of the limits.
-  auto rowOk = [](const sim::LeggedMeasurement& m, double* worst) {
-    const double e[3] = {m.envelope.vx_mm_s, m.envelope.vy_mm_s, m.envelope.omega_rad_s};
+  // stay below 20 % of the largest commanded one in units of the limits
+  // (walking straight must not turn).  worst: the largest of those errors
+  // as a share of what was allowed, times 20 %.
+  // Against the envelope (what the walk was able to be asked), or, with
+  // against_command, against the command itself (clipping counts as error).
+  auto rowErr = [](const sim::LeggedMeasurement& m, bool against_command) {
+    const double c[3] = {m.commanded.vx_mm_s, m.commanded.vy_mm_s, m.commanded.omega_rad_s};
+    const double env[3] = {m.envelope.vx_mm_s, m.envelope.vy_mm_s, m.envelope.omega_rad_s};
+    const double* e = against_command ? c : env;
     const double a[3] = {m.achieved.vx_mm_s, m.achieved.vy_mm_s, m.achieved.omega_rad_s};
     const double lim[3] = {ers7::kMaxForwardMmS, ers7::kMaxSidewaysMmS, ers7::kMaxTurnRadS};
-    double w = 0;
-    for (int k = 0; k < 3; ++k)
-      if (std::fabs(e[k]) > 1e-9) w = std::fmax(w, std::fabs(a[k] - e[k]) / std::fabs(e[k]));
-    *worst = w;
-    return w <= 0.2 && !m.fell && (void(lim), true);
+    double w = 0, largest = 0;
+    for (int k = 0; k < 3; ++k) largest = std::fmax(largest, std::fabs(e[k]) / lim[k]);
+    for (int k = 0; k < 3; ++k) {
+      if (std::fabs(c[k]) > 1e-9 && std::fabs(e[k]) > 1e-9) w = std::fmax(w, std::fabs(a[k] - e[k]) / std::fabs(e[k]));
+      else if (largest > 0) w = std::fmax(w, std::fabs(a[k]) / lim[k] / largest);
+    }
+    return w;
   };
+  auto rowOk = [&rowErr](const sim::LeggedMeasurement& m, double* worst) {
+    *worst = rowErr(m, false);
+    return *worst <= 0.2 && !m.fell;
+  };
+  int within_command = 0;
+  for (const auto& m : rows) within_command += rowErr(m, true) <= 0.2 && !m.fell;
   if (!json) {
     std::printf("walk engine in the simulator's legged mode: commanded vs achieved (body pose, steady state;\n"
-                "%.1f s settling, %.1f s measured per command)\n\n", mo.settle_s, mo.measure_s);
+                "%.1f s settling, %.1f s measured per command)\n", mo.settle_s, mo.measure_s);
+    if (mo.calibration)
+      std::printf("compensated by the calibration fitted to %s (%zu rows; rms residual %.2f mm/s, %.2f mm/s,\n"
+                  "%.4f rad/s; uncalibrated %.2f, %.2f, %.4f): commanded = the speed to achieve,\n"
+                  "envelope = the part of it the walk can achieve\n",
+                  walkcal.c_str(), cal_rep.rows[0], cal_rep.rms_calibrated[0], cal_rep.rms_calibrated[1],
+                  cal_rep.rms_calibrated[2], cal_rep.rms_uncalibrated[0], cal_rep.rms_uncalibrated[1],
+                  cal_rep.rms_uncalibrated[2]);
+    std::printf("\n");
     std::printf("%-27s  %-27s  %-27s  %-20s  %s\n", "commanded (mm/s mm/s rad/s)", "envelope", "achieved",
                 "achieved/envelope %", "ok");
   }
@@ -443,8 +467,8 @@ int measure(int argc, char** argv) {
     ++judged;
     within += ok;
     if (json) continue;
-    auto ratio = [](double a, double e) -> std::string {
-      if (std::fabs(e) < 1e-9) return "    -";
+    auto ratio = [](double a, double e, double c) -> std::string {
+      if (std::fabs(e) < 1e-9 || std::fabs(c) < 1e-9) return "    -";
       char b[16];
       std::snprintf(b, sizeof b, "%5.0f", 100 * a / e);
       return b;
@@ -452,19 +476,22 @@ int measure(int argc, char** argv) {
     std::printf("%8.1f %8.1f %8.3f   %8.1f %8.1f %8.3f   %8.1f %8.1f %8.3f   %s %s %s   %s%s\n",
                 m.commanded.vx_mm_s, m.commanded.vy_mm_s, m.commanded.omega_rad_s, m.envelope.vx_mm_s,
                 m.envelope.vy_mm_s, m.envelope.omega_rad_s, m.achieved.vx_mm_s, m.achieved.vy_mm_s,
-                m.achieved.omega_rad_s, ratio(m.achieved.vx_mm_s, m.envelope.vx_mm_s).c_str(),
-                ratio(m.achieved.vy_mm_s, m.envelope.vy_mm_s).c_str(),
-                ratio(m.achieved.omega_rad_s, m.envelope.omega_rad_s).c_str(), ok ? "yes" : "NO",
+                m.achieved.omega_rad_s, ratio(m.achieved.vx_mm_s, m.envelope.vx_mm_s, m.commanded.vx_mm_s).c_str(),
+                ratio(m.achieved.vy_mm_s, m.envelope.vy_mm_s, m.commanded.vy_mm_s).c_str(),
+                ratio(m.achieved.omega_rad_s, m.envelope.omega_rad_s, m.commanded.omega_rad_s).c_str(),
+                ok ? "yes" : "NO",
                 m.fell ? ("  fell: " + m.fall).c_str() : "");
   }
   const double speed = sim_s / std::fmax(cpu_s, 1e-9);
   if (!json) {
     std::printf("\n%d of %d commands within 20 %% on every commanded axis; %d fell\n", within, judged, falls);
+    std::printf("%d of %d within 20 %% of the command itself (the envelope's clipping counted as error)\n",
+                within_command, judged);
     std::printf("legged mode ran %.1f simulated s in %.2f CPU s: %.0fx real time per CPU second\n", sim_s, cpu_s, speed);
   }
   if (!out_table.empty()) {
     std::string err;
-    if (!writeCalibrationTable(out_table, rows, &err)) {
+    if (!sim::writeLeggedCalibrationTable(out_table, rows, &err)) {
       std::fprintf(stderr, "hakobu walk measure: %s\n", err.c_str());
       return 1;
     }
@@ -489,7 +516,9 @@ int measure(int argc, char** argv) {
                    m.counters.clipped_strokes, m.counters.ik_failures, m.counters.clipped_joints, m.counters.rate_limited);
     }
     std::fprintf(jf, "],\"within\":%d,\"commands\":%d,\"falls\":%d,\"sim_s\":%.2f,\"cpu_s\":%.3f,"
-                 "\"sim_s_per_cpu_s\":%.1f}\n", within, judged, falls, sim_s, cpu_s, speed);
+                 "\"sim_s_per_cpu_s\":%.1f,\"compensated\":%s,\"within_command\":%d}\n", within, judged, falls, sim_s,
+                 cpu_s, speed,
+                 mo.calibration ? "true" : "false", within_command);
     if (jf != stdout) std::fclose(jf);
   }
   (void)kAxisName;

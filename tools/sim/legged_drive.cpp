@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <ctime>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -52,7 +54,7 @@ void WalkDriver::pump() {
     c.joint_mask = (1u << ers7::kNumJoints) - 1;
     for (std::uint32_t i = 0; i < kFramesPerMessage; ++i) {
       const std::uint64_t t = t0_us_ + static_cast<std::uint64_t>(frame_) * ers7::kMotionFramePeriodUs;
-      walk_.setCommand(velocity_, t);
+      walk_.setCommand(compensate_ ? cal_.commandFor(velocity_) : velocity_, t);
       walk_.step(t, joints_);
       for (int j = 0; j < ers7::kNumJoints; ++j) c.joint_urad[i][j] = toUrad(joints_[j]);
       ++frame_;
@@ -77,6 +79,48 @@ void wireWalkDriver(Simulation& s) {
     }
     throw std::runtime_error("cannot wire the walk driver: " + all);
   }
+}
+
+bool writeLeggedCalibrationTable(const std::string& path, const std::vector<LeggedMeasurement>& rows,
+                                 std::string* err) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) {
+    *err = path + ": cannot write";
+    return false;
+  }
+  std::fprintf(f, "# hakobu walk measure --legged: the walk engine in the simulator's legged mode\n");
+  std::fprintf(f, "# measured fwd mm/s, strafe mm/s, turn rad/s; commanded fwd, strafe, turn (walkcal format, all axes)\n");
+  for (const LeggedMeasurement& m : rows) {
+    if (m.fell) continue;
+    std::fprintf(f, "%.3f %.3f %.5f %.3f %.3f %.5f\n", m.achieved.vx_mm_s, m.achieved.vy_mm_s, m.achieved.omega_rad_s,
+                 m.engine.vx_mm_s, m.engine.vy_mm_s, m.engine.omega_rad_s);
+  }
+  const bool ok = std::fclose(f) == 0;
+  if (!ok) *err = path + ": write failed";
+  return ok;
+}
+
+control::WalkCalibration loadLeggedCalibration(const std::string& path, control::WalkCalFitReport* report) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error(path + ": cannot read the legged walk calibration table");
+  std::ostringstream text;
+  text << f.rdbuf();
+  const std::string t = text.str();
+  // Every axis is measured in the legged mode's tables, whatever the file is called.
+  const std::uint8_t all = control::axisBit(control::kAxisForward) | control::axisBit(control::kAxisStrafe) |
+                           control::axisBit(control::kAxisTurn);
+  std::vector<control::WalkCalSample> samples(512);
+  std::size_t n = 0;
+  control::WalkCalError err;
+  if (!control::parseWalkCal(t.data(), t.size(), path.c_str(), all, samples.data(), samples.size(), &n, &err))
+    throw std::runtime_error(err.text);
+  control::WalkCalibration cal;
+  control::WalkCalFitReport rep;
+  if (!cal.fit(samples.data(), n, &rep))
+    throw std::runtime_error(path + ": " + std::to_string(n) + " rows: too few to fit a walk calibration (" +
+                             std::to_string(control::WalkCalibration::kFeatures) + " per axis needed)");
+  if (report) *report = rep;
+  return cal;
 }
 
 control::WalkVelocity fitTwist(const std::vector<double>& x, const std::vector<double>& y,
@@ -137,7 +181,13 @@ std::vector<LeggedMeasurement> measureLegged(const std::vector<control::WalkVelo
     m.commanded = cmd;
     WalkDriver d(params);
     bool clipped = false;
-    m.envelope = d.engine().clipToEnvelope(cmd, &clipped);
+    if (o.calibration) {
+      d.setCalibration(*o.calibration);
+      m.engine = d.engine().clipToEnvelope(o.calibration->commandFor(cmd), &clipped);
+      m.envelope = o.calibration->predict(m.engine);
+    } else {
+      m.engine = m.envelope = d.engine().clipToEnvelope(cmd, &clipped);
+    }
     const double c0 = cpuS();
     Simulation s(sc, so);
     s.add(d);

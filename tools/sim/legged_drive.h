@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "control/walk_calibration.h"
 #include "control/walk_engine.h"
 #include "firmware/msg/EffectorCommand.h"
 #include "firmware/msg/SensorFrame.h"
@@ -42,6 +43,13 @@ class WalkDriver : public hal::Object {
   explicit WalkDriver(const control::WalkParams& params = control::WalkParams{});
 
   void setVelocity(const control::WalkVelocity& v) { velocity_ = v; }
+  // With a calibration the velocity set is what the walk should achieve:
+  // the engine is commanded cal.commandFor(v), as the Locomotion object
+  // does when it is compensated (LocomotionObject::setCalibration).
+  void setCalibration(const control::WalkCalibration& cal) {
+    cal_ = cal;
+    compensate_ = !cal.isIdentity();
+  }
   const control::WalkEngine& engine() const { return walk_; }
   std::uint32_t messagesSent() const { return sent_; }
   void doStart() override;
@@ -55,6 +63,8 @@ class WalkDriver : public hal::Object {
   hal::Observer<msg::SensorFrame> sensor_{this, "Sensor", &WalkDriver::onSensor, hal::Overflow::kNewestWins, 2};
   control::WalkEngine walk_;
   control::WalkVelocity velocity_;
+  control::WalkCalibration cal_;
+  bool compensate_ = false;
   double joints_[ers7::kNumJoints] = {};
   bool have_posture_ = false;
   std::uint32_t credits_ = 0, frame_ = 0, sent_ = 0;
@@ -66,8 +76,11 @@ class WalkDriver : public hal::Object {
 void wireWalkDriver(Simulation& s);
 
 struct LeggedMeasurement {
-  control::WalkVelocity commanded;   // what the walk engine was told
-  control::WalkVelocity envelope;    // the command after the engine's envelope
+  control::WalkVelocity commanded;   // what the walk engine was told (with a calibration: what it should achieve)
+  control::WalkVelocity envelope;    // the command after the engine's envelope (with a calibration: the
+                                     // achievable part, predict(envelope(commandFor(commanded))))
+  control::WalkVelocity engine;      // what the walk engine executed (after its envelope); the
+                                     // calibration table's "commanded" columns
   control::WalkVelocity achieved;    // fitted from the simulated body pose
   bool fell = false;
   std::string fall;                  // why, when it fell
@@ -80,7 +93,24 @@ struct MeasureOptions {
   double measure_s = 3.3;   // then measure over this long (6 gait cycles of 0.55 s)
   std::uint64_t seed = 1;
   std::FILE* trace = nullptr;   // when set: one line per sensor frame (pose, attitude, contacts)
+  // When set, the commands are velocities to achieve: the walk engine is
+  // commanded calibration->commandFor(command) (WalkDriver::setCalibration).
+  const control::WalkCalibration* calibration = nullptr;
 };
+
+// Writes the measured speeds as a calibration table (walkcal format, all
+// axes: measured fwd, strafe, turn, then what the engine executed); rows
+// that fell are left out.  False with err set when the file cannot be written.
+bool writeLeggedCalibrationTable(const std::string& path, const std::vector<LeggedMeasurement>& rows,
+                                 std::string* err);
+
+// The walk calibration fitted to a table that hakobu walk measure --legged
+// --out wrote (walkcal format: measured fwd, strafe, turn, commanded fwd,
+// strafe, turn per line; every axis measured).  Throws std::runtime_error
+// naming the file, line and field at fault, or saying that too few rows
+// measured an axis to fit it.  report (optional) gets the fit's residuals.
+control::WalkCalibration loadLeggedCalibration(const std::string& path,
+                                               control::WalkCalFitReport* report = nullptr);
 
 // Walks each command from a stand on an empty floor (a fresh world each) and
 // measures it.  The achieved velocity: the body's displacement over the

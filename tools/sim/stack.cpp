@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "tools/sim/legged_drive.h"
 #include "tools/sim/simulation.h"
 
 namespace hakobu::sim {
@@ -10,7 +11,7 @@ namespace hakobu::sim {
 std::string defaultTmPath() { return std::string(HAKOBU_SHARED_DATA) + "/ers7/7general.tm"; }
 std::string defaultColPath() { return std::string(HAKOBU_SHARED_DATA) + "/ers7/default.col"; }
 
-Stack::Stack(const StackOptions& o) {
+Stack::Stack(const StackOptions& o) : legged_walkcal_path_(o.legged_walkcal_path) {
   const std::string tm = o.tm_path.empty() ? defaultTmPath() : o.tm_path;
   const std::string col = o.col_path.empty() ? defaultColPath() : o.col_path;
   vision::LoadError le;
@@ -43,7 +44,8 @@ void Stack::addTo(Simulation& sim) {
   sim.add(vision);
   sim.add(cognition);
   sim.add(locomotion);
-  if (sim.walkFit().samples > 0) locomotion.setCalibration(sim.walkFit().calibration, true);
+  if (!legged_walkcal_path_.empty()) locomotion.setCalibration(loadLeggedCalibration(legged_walkcal_path_), true);
+  else if (sim.walkFit().samples > 0) locomotion.setCalibration(sim.walkFit().calibration, true);
   locomotion::LocomotionObject* loco = &locomotion;
   sim.setWalkSource([loco] { return loco->walk().executed(); });
 }

@@ -26,6 +26,11 @@ struct StackOptions {
   std::string col_path;           // empty: HAKOBU_SHARED_DATA/ers7/default.col
   std::string target_spec_json;   // the spec text (a scenario's), or
   std::string target_spec_path;   // a spec file (wins when set)
+  // A walk calibration table measured in the simulator's legged mode
+  // (hakobu walk measure --legged --out TABLE).  When set, addTo() gives it
+  // to the Locomotion object (odometry through it, the walk compensated by
+  // it) in place of the kinematic mode's walkcal fit.  Empty: none.
+  std::string legged_walkcal_path;
 };
 
 std::string defaultTmPath();
@@ -46,6 +51,9 @@ class Stack {
   vision::CameraProjector projector;
   vision::TargetSpec spec{};
   vision::RoleTable roles{};
+
+ private:
+  std::string legged_walkcal_path_;
 };
 
 }  // namespace hakobu::sim
