@@ -184,6 +184,7 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   verify_armed_ = false;
   remeasure_ = false;
   verifications_ = 0;
+  unresolved_backoffs_ = 0;
   lend_head_ = false;
   look_arounds_ = 0;
   have_rel_ = false;
@@ -463,6 +464,16 @@ void Pilot::tick(std::uint64_t now) {
           stepBack(clampd(back, 60.0, tune_.max_retreat_mm), now);
           return;
         }
+        // A box seen close by whose orientation stays unresolved (one face
+        // seen, the far lines out of view or too foreshortened): step back
+        // so the camera sees more of it, before scanning away from it.
+        if (unresolvedNearby() && unresolved_backoffs_ < 2) {
+          ++unresolved_backoffs_;
+          const Pose r = robotPose();
+          const double back = tune_.model_range_mm + 100.0 - std::hypot(model_.x_mm - r.x, model_.y_mm - r.y);
+          stepBack(clampd(back, 80.0, tune_.max_retreat_mm), now);
+          return;
+        }
         if (req_.reacquire == msg::PilotRequest::kNone || reacquire_attempts_ >= req_.max_retries) {
           const bool incomplete = modelFresh() && !modelComplete();
           finish(msg::PilotEvent::kFailure,
@@ -490,8 +501,11 @@ void Pilot::tick(std::uint64_t now) {
           // Turn the body toward where the box was (or a quarter turn if
           // it was straight ahead), then model again.
           double a = 0.8;
-          if (have_box_) {
-            const Vec2 p = robotPose().inverseTransform(Vec2(box_.pose.x, box_.pose.y));
+          const bool seen = have_model_ && model_.present && finite(model_.x_mm) && finite(model_.y_mm);
+          if (have_box_ || seen) {
+            // Where the box was modelled, or the unresolved model's centre.
+            const Vec2 at = have_box_ ? Vec2(box_.pose.x, box_.pose.y) : Vec2(model_.x_mm, model_.y_mm);
+            const Vec2 p = robotPose().inverseTransform(at);
             const double bearing = std::atan2(p.y(), p.x());
             a = std::fabs(bearing) > 0.3 ? clampd(bearing, -1.2, 1.2) : (reacquire_attempts_ % 2 ? 0.8 : -0.8);
           }
@@ -749,6 +763,13 @@ bool Pilot::closeModelSuspect() const {
   if (moved > 1.2 * travel + 40.0) return true;
   if (std::fabs(rel.theta) > std::fabs(pr.dtheta) * travel * 2.0 + 0.15) return true;
   return false;
+}
+
+bool Pilot::unresolvedNearby() const {
+  if (!have_model_ || !have_odom_ || !model_.present || model_.resolved) return false;
+  if (!finite(model_.x_mm) || !finite(model_.y_mm)) return false;
+  const Pose r = robotPose();
+  return std::hypot(model_.x_mm - r.x, model_.y_mm - r.y) < tune_.model_range_mm + 50.0;
 }
 
 bool Pilot::tooCloseToJudge() const {

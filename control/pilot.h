@@ -156,6 +156,9 @@ class Pilot {
                         const pilot::PushPrimitive& prim, double travel_mm, std::uint64_t now);
   void observeStroke();
   bool tooCloseToJudge() const;
+  // A present model whose orientation is still unresolved, its centre
+  // within the modelling range (+50 mm) of the robot.
+  bool unresolvedNearby() const;
   // A decision says the goal is met: true when it confirms the previous
   // decision's (a re-model with views merged since, the box where that one
   // had it); otherwise re-models (stepping back first when pushing with the
@@ -199,6 +202,7 @@ class Pilot {
   bool lend_head_ = false;         // the head is cognition's view planning's until lend_until_us_
   std::uint64_t lend_until_us_ = 0;
   int look_arounds_ = 0;
+  int unresolved_backoffs_ = 0;    // steps back for a box seen close but unresolved
 
   msg::Odometry odom_{};
   bool have_odom_ = false;

@@ -38,6 +38,9 @@ struct ExactWorld {
   bool shifted = false;
   // The model's missing points and view-planning status (TargetModel v2).
   std::uint8_t missing = 0, view_status = 0;
+  // The model's orientation stays unresolved while the box centre is nearer
+  // the robot than this (one face seen up close).
+  double unresolved_within_mm = -1.0;
   double lent_s = 0.0;        // time the Pilot lent the head to view planning
   int head_while_lent = 0;    // head commands the Pilot sent while it had lent the head
   std::uint64_t now = 0;
@@ -131,6 +134,10 @@ struct ExactWorld {
         m.height_mm = 100.0f;
         m.missing = missing;
         m.view_status = view_status;
+        // Once resolved the merged model stays so.
+        if (unresolved_within_mm > 0.0 && std::hypot(box.pose.x - robot.x, box.pose.y - robot.y) >= unresolved_within_mm)
+          unresolved_within_mm = -1.0;
+        if (unresolved_within_mm > 0.0) m.resolved = 0;
         p.onTarget(m);
       }
       p.tick(now);
@@ -235,6 +242,27 @@ TEST(PilotMachine, MissingPointsAtTheGoalLendTheHeadToViewPlanningFirst) {
   ASSERT_EQ(c.run(k, 300.0, &r), 1);
   EXPECT_EQ(k.lookArounds(), 0);
   EXPECT_EQ(c.lent_s, 0.0);
+}
+
+// The robot starts at the push start, so close that the box's orientation
+// stays unresolved: it steps back until it is resolved (not scan and turn
+// away from it and give up), then pushes.
+TEST(PilotMachine, BoxSeenUnresolvedUpCloseStepsBackToResolveIt) {
+  ExactWorld w = frontOfBox();
+  // On the box's back face line, 60 mm from it, facing along +x of the box.
+  const Vec2 p = w.box.pose.transform(Vec2(backGoalX(200.0f, 60.0f), 0.0));
+  w.robot = Pose(p.x(), p.y(), w.box.pose.theta);
+  w.unresolved_within_mm = 330.0;   // the robot starts 290 mm from the centre
+  Pilot q;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 43);
+  r.push_distance_mm = 200.0f;
+  const Box start = w.box;
+  ASSERT_EQ(w.run(q, 600.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_GE(w.back_walks, 1) << w.events[0].text;
+  EXPECT_EQ(w.scans, 0) << w.events[0].text;   // no scan: it stepped back first
+  const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
+  EXPECT_NEAR(moved, 200.0, 25.0);
 }
 
 // A push's end is confirmed the same way: the box found 50 mm short at the
