@@ -186,7 +186,10 @@ Outcome run(const Start& s, const RunOptions& o) {
       // The side colour's regions in the latest frame and whether a side
       // segment came out of it: why an intersection is (not) seen.
       const vision::SegmentBuffers& sb = stack.vision.segmentation();
-      const std::uint8_t side = stack.roles.colour[static_cast<int>(vision::LineRole::kSide)];
+      // HAKOBU_VIEWPLAN_ROLE=0/1/2: the front, back or side colour (side by default).
+      const char* role_env = std::getenv("HAKOBU_VIEWPLAN_ROLE");
+      const int role = role_env ? std::atoi(role_env) : static_cast<int>(vision::LineRole::kSide);
+      const std::uint8_t side = stack.roles.colour[role >= 0 && role < 3 ? role : 2];
       const msg::LineSet& ls = stack.vision.lastLineSet();
       int side_segments = 0;
       for (std::uint32_t i = 0; i < ls.num_segments && i < msg::LineSet::kMaxSegments; ++i) {
@@ -200,6 +203,19 @@ Outcome run(const Start& s, const RunOptions& o) {
         std::printf(" [area %u box %u..%u x %u..%u]", g.area, g.x_min, g.x_max, g.y_min, g.y_max);
       }
       std::printf("\n");
+      if (const char* win = std::getenv("HAKOBU_VIEWPLAN_WIN")) {   // x0,x1,y0,y1: that window of the class image
+        int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+        if (std::sscanf(win, "%d,%d,%d,%d", &x0, &x1, &y0, &y1) == 4) {
+          for (int y = std::max(0, y0); y <= std::min(sb.height - 1, y1); ++y) {
+            std::printf("    %3d ", y);
+            for (int x = std::max(0, x0); x <= std::min(sb.width - 1, x1); ++x) {
+              const std::uint8_t c = sb.classAt(x, y);
+              std::printf("%c", c == 0 ? '.' : c < 10 ? static_cast<char>('0' + c) : static_cast<char>('a' + c - 10));
+            }
+            std::printf("\n");
+          }
+        }
+      }
       if (std::getenv("HAKOBU_VIEWPLAN_ASCII")) {
         // The class image around the largest side region, one character a pixel.
         std::uint16_t best = vision::Run::kNone;
