@@ -158,6 +158,18 @@ TEST(SimLegged, ModelWeighsWhatTheRobotWeighs) {
   EXPECT_THROW(LeggedBody b(w), std::runtime_error);
 }
 
+// The walk engine's stance is centred on this model's centre of mass (the
+// trot stands on one diagonal at a time: a centre of mass off the paws'
+// midpoint tips the body onto a swinging paw).  Whoever changes the masses
+// re-centres the stance (control/walk_engine.h) and re-measures.
+TEST(SimLegged, TheTrotsStanceIsCentredUnderTheCentreOfMass) {
+  Simulation s(emptyFloor(), headless());
+  const control::WalkParams p;
+  const Eigen::Vector3d com = s.leggedBody()->centreOfMassInBody();
+  EXPECT_NEAR(com.x(), 0.5 * (p.front_x_mm + p.rear_x_mm), 3.0);
+  EXPECT_NEAR(com.y(), 0.0, 0.5);
+}
+
 TEST(SimLegged, StandsStillOnItsFourPaws) {
   Simulation s(emptyFloor(), headless());
   s.start();
