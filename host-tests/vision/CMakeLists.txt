@@ -3,7 +3,7 @@
 #                     loader errors, allocation count, bit-exact digests
 #   vision_real_test  host only: the real ERS-7 frames (PNG via hakobu_imageio)
 set(vision_test_sources color_table_test.cpp segment_test.cpp render.cpp alloc_count.cpp)
-foreach(f lines_test.cpp digest_test.cpp)
+foreach(f lines_test.cpp lines_sliver_test.cpp digest_test.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
     list(APPEND vision_test_sources ${f})
   endif()
