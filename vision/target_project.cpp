@@ -13,6 +13,7 @@ namespace {
 
 constexpr double kBorderStripPx = 4;    // the strip along the image border scraps live in
 constexpr double kShortScrapPx = 20;    // ... and how short a scrap with no real end is
+constexpr double kCornerLinePx = 60;    // a piece with both ends on the border this long crosses the corner: a line
 
 bool nearBorder(const Eigen::Vector2d& p) {
   return p.x() < kBorderStripPx || p.y() < kBorderStripPx || p.x() > ers7::kImageWidth - kBorderStripPx ||
@@ -49,13 +50,16 @@ int CameraProjector::projectLines(const msg::LineSet& l, const RoleTable& roles,
     const LineRole role = roles.of(s.color);
     if (role == LineRole::kNone) continue;
     const Eigen::Vector2d ua(s.x1_q8 / 256.0, s.y1_q8 / 256.0), ub(s.x2_q8 / 256.0, s.y2_q8 / 256.0);
-    // A scrap in the border strip (both ends in it, or a short piece with
-    // no real end reaching into it) is not a line: the corners' colour shift
-    // and vignetting make such scraps, and projected they reach far and wide.
+    // A scrap in the border strip (lying along it, or a short piece with no
+    // real end reaching into it) is not a line: the corners' colour shift
+    // and vignetting make such scraps, and projected they reach far and
+    // wide.  A line that crosses the image's corner (both ends on the
+    // border, its middle inside) is a line: a box near the image corner.
     const bool near_a = nearBorder(ua), near_b = nearBorder(ub);
     const bool no_end = !(s.flags & msg::LineSegment::kValid1) && !(s.flags & msg::LineSegment::kValid2);
-    if (near_a && near_b) continue;
-    if ((near_a || near_b) && no_end && (ub - ua).norm() < kShortScrapPx) continue;
+    const bool short_piece = (ub - ua).norm() < kShortScrapPx;
+    if (near_a && near_b && ((ub - ua).norm() < kCornerLinePx || nearBorder(0.5 * (ua + ub)))) continue;
+    if ((near_a || near_b) && no_end && short_piece) continue;
     const PlaneSegment p = camera_.projectSegmentToPlane(ego_from_cam, ua, ub, top_mm);
     if (p.status != ProjectStatus::kOk) continue;
     const double sigma_px = std::fmax(pixel_sigma_, s.residual_q8 / 256.0);

@@ -208,3 +208,55 @@ TEST(Projection, MergingNoisyViewsBeatsTheMedianView) {
   EXPECT_LT(std::fabs(m.width_mm - box.width), wid_err[wid_err.size() / 2]);
   EXPECT_EQ(m.orientation, OrientationState::kResolved);
 }
+
+// The border strip: scraps along the image border are dropped, a line
+// crossing the image's corner (a box near the corner) is kept.
+struct BorderCase {
+  const char* name;
+  float x1, y1, x2, y2;   // px
+  bool valid1, valid2;
+  bool kept;
+};
+void PrintTo(const BorderCase& c, std::ostream* os) { *os << c.name; }
+
+class BorderStrip : public ::testing::TestWithParam<BorderCase> {};
+
+TEST_P(BorderStrip, ScrapsGoLinesStay) {
+  const BorderCase& c = GetParam();
+  // Looking down ahead: every pixel's ray meets the box-top plane.
+  const AimAngles a = aimAt(450, 0, 90);
+  msg::LineSet l{};
+  l.head_urad[0] = static_cast<std::int32_t>(std::lround(a.tilt_rad * 1e6));
+  l.head_urad[1] = static_cast<std::int32_t>(std::lround(a.pan_rad * 1e6));
+  l.head_urad[2] = static_cast<std::int32_t>(std::lround(a.nod_rad * 1e6));
+  msg::LineSegment& g = l.segments[0];
+  g.x1_q8 = static_cast<std::int32_t>(c.x1 * 256);
+  g.y1_q8 = static_cast<std::int32_t>(c.y1 * 256);
+  g.x2_q8 = static_cast<std::int32_t>(c.x2 * 256);
+  g.y2_q8 = static_cast<std::int32_t>(c.y2 * 256);
+  g.width_q8 = 6 * 256;
+  g.pixels = 200;
+  g.color = kPink;
+  g.flags = static_cast<std::uint8_t>((c.valid1 ? msg::LineSegment::kValid1 : 0) |
+                                      (c.valid2 ? msg::LineSegment::kValid2 : 0));
+  l.num_segments = 1;
+  PlaneView v;
+  const int added = CameraProjector().project(l, roles(), 90, &v);
+  EXPECT_EQ(added, c.kept ? 1 : 0) << c.name;
+  if (c.kept) {
+    TargetEstimate e;
+    EXPECT_TRUE(inferTarget(v, test::defaultSpec(), &e)) << c.name << ": a line in view makes a model";
+  }
+}
+
+const BorderCase kBorderCases[] = {
+    {"across the bottom-right corner", 150, 158.5f, 206.5f, 100, false, false, true},
+    {"across the top-left corner", 1, 60, 70, 1, false, false, true},
+    {"along the bottom border", 20, 158, 180, 158.5f, false, false, false},
+    {"along the right border", 206, 10, 206.5f, 150, false, false, false},
+    {"short scrap in the corner", 200, 158, 206, 150, false, false, false},
+    {"short piece into the border, no real end", 100, 158, 108, 148, false, false, false},
+    {"short piece into the border, real end", 100, 158, 108, 148, false, true, true},
+    {"long piece from the border", 60, 158.5f, 120, 80, false, true, true},
+};
+INSTANTIATE_TEST_SUITE_P(Cases, BorderStrip, ::testing::ValuesIn(kBorderCases));
