@@ -124,11 +124,16 @@ OdometryError walkWaypoints(const control::WalkCalibration* cal) {
   s.wire(std::string(HAKOBU_SOURCE_DIR) + "/MS/OPEN-R/MW/CONF/CONNECT.CFG");
   s.start();
   const PlanePose start = s.trueRobotPose();
-  s.advance(40.0);
+  auto done = [&planner] {
+    return planner.sent && !planner.statuses.empty() && planner.statuses.back().state == msg::WaypointStatus::kDone;
+  };
+  while (s.timeS() < 40.0 && !done()) s.advance(0.5);
+  s.advance(0.5);   // the last odometry after the stop
+  std::printf("waypoints done at %.1f s\n", s.timeS());
   s.finish();
   OdometryError e;
   EXPECT_LT(s.stats().first_fall_s, 0) << s.stats().first_fall;
-  e.done = planner.sent && !planner.statuses.empty() && planner.statuses.back().state == msg::WaypointStatus::kDone;
+  e.done = done();
   // The true pose in the frame of the start pose (odometry starts at zero).
   const PlanePose p = s.trueRobotPose();
   const double c = std::cos(start.theta_rad), sn = std::sin(start.theta_rad);
@@ -263,13 +268,15 @@ TEST(SimLegged, RandomWalkWithoutAFall) {
 // it ends nearer the simulated body than without it.
 TEST(SimLegged, LoadedCalibrationTableShrinksTheOdometryError) {
   std::vector<control::WalkVelocity> grid;
-  for (double k : {0.25, 0.5, 1.0})
+  for (double k : {1.0 / 3, 2.0 / 3, 1.0})
     for (double sg : {1.0, -1.0}) {
       grid.push_back({sg * k * ers7::kMaxForwardMmS, 0, 0});
       grid.push_back({0, sg * k * ers7::kMaxSidewaysMmS, 0});
       grid.push_back({0, 0, sg * k * ers7::kMaxTurnRadS});
     }
-  MeasureOptions mo;
+  MeasureOptions mo;   // shorter than hakobu walk measure's: the test's time
+  mo.settle_s = 1.0;
+  mo.measure_s = 2.2;
   const std::vector<LeggedMeasurement> rows = measureLegged(grid, mo);
   const std::string path = testing::TempDir() + "/legged3fsr.txt";
   std::string err;
