@@ -14,6 +14,7 @@ const char* unseeableName(Unseeable u) {
     case Unseeable::kTooFar: return "too far";
     case Unseeable::kNotFound: return "not found after looking (hidden or occluded)";
     case Unseeable::kTooForeshortened: return "too foreshortened from here (the side line is a stub in the image)";
+    case Unseeable::kSeenOnlyCut: return "seen only cut after looking (its end never judged real)";
   }
   return "?";
 }
@@ -29,7 +30,8 @@ const char* viewStatusName(ViewPlan::Status s) {
 }
 
 static_assert(static_cast<int>(kNumFeatures) == static_cast<int>(msg::TargetModel::kNumPoints), "points differ");
-static_assert(static_cast<int>(Unseeable::kTooForeshortened) == 5 && static_cast<int>(ViewPlan::Status::kStuck) == 3,
+static_assert(static_cast<int>(Unseeable::kTooForeshortened) == 5 && static_cast<int>(Unseeable::kSeenOnlyCut) == 6 &&
+                  static_cast<int>(ViewPlan::Status::kStuck) == 3,
               "msg::viewWhyText / viewStatusText name these codes");
 
 void describePlan(const ViewPlan& p, msg::TargetModel* t) {
@@ -188,7 +190,7 @@ ViewPlan ViewPlanner::plan(const TargetEstimate& m, const control::Pose2D& world
     Unseeable why = Unseeable::kNo;
     AimAngles head;
     const float range = norm(ego);
-    if (looks_[id] >= params_.max_looks) why = Unseeable::kNotFound;
+    if (looks_[id] >= params_.max_looks) why = m.points[id].seen ? Unseeable::kSeenOnlyCut : Unseeable::kNotFound;
     else if (range < params_.min_range_mm) why = Unseeable::kTooClose;
     else if (range > params_.max_range_mm) why = Unseeable::kTooFar;
     else {

@@ -61,6 +61,7 @@ enum class Unseeable : std::uint8_t {
   kTooFar,           // farther than max_range_mm: the lines would be too thin
   kNotFound,         // looked at max_looks times and not seen: hidden or occluded
   kTooForeshortened, // an intersection: the side line would be too short or stubby in the image
+  kSeenOnlyCut,      // looked at max_looks times: seen, but only cut (its end never judged real)
 };
 const char* unseeableName(Unseeable u);
 

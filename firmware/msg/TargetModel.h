@@ -40,7 +40,8 @@ struct TargetModel {
   // and why each point cannot be seen from here.
   std::uint8_t view_point;     // Point the head looks at (view_status 1), kNoPoint otherwise
   std::uint8_t why[kNumPoints];// per Point: vision::Unseeable (0 visible, 1 out of the head's range,
-                               // 2 too close, 3 too far, 4 not found after looking, 5 too foreshortened)
+                               // 2 too close, 3 too far, 4 not found after looking, 5 too foreshortened,
+                               // 6 seen only cut after looking)
   std::uint8_t side_aspect_x10;// the side line's predicted length / width in the image x10 (0: none; max 255)
   float look_x_mm, look_y_mm;  // view_point's predicted position, world frame (mm)
   float head_tilt_rad, head_pan_rad, head_nod_rad;   // head angles commanded for the look (rad)
@@ -69,6 +70,7 @@ inline const char* viewWhyText(std::uint8_t why) {
     case 3: return "too far";
     case 4: return "not found after looking (hidden or occluded)";
     case 5: return "too foreshortened from here";
+    case 6: return "seen only cut after looking (its end never judged real)";
     default: return "?";
   }
 }

@@ -194,3 +194,44 @@ TEST(ViewPlanning, PlanIsDescribedInTheTargetModel) {
   EXPECT_STREQ(msg::viewWhyText(t.why[kBackRight]), unseeableName(Unseeable::kOutOfHeadRange));
   EXPECT_STREQ(msg::viewWhyText(t.why[kFrontLeft]), "visible");
 }
+
+// Looked at again and again without becoming valid: a point seen only cut
+// (its end never judged real) is told apart from one never seen at all.
+TEST(ViewPlanning, PointsSeenOnlyCutAreToldApartFromPointsNeverSeen) {
+  const TargetSpec spec = test::defaultSpec();
+  test::Box box;
+  box.cx = 450;
+  box.width = 160;
+  test::Window w;
+  w.y0 = -40;   // the right ends cut by the window: seen, invalid
+  TargetEstimate e;
+  ASSERT_TRUE(inferTarget(test::render(spec, box, test::Sight::all(w).hide(LineRole::kSide)), spec, &e));
+  TargetTracker t(spec);
+  t.merge(e, control::Pose2D());
+  KinematicAimer aim;
+  aim.setBody(105, 0, 0);
+  ViewPlanParams prm;
+  prm.min_side_aspect = 0.01f;   // the side line counts as visible: its points get looked at too
+  prm.min_side_px = 0.01f;
+  ViewPlanner planner(spec, prm);
+  ViewPlan p;
+  for (int i = 0; i < 40; ++i) {
+    p = planner.plan(t.model(), control::Pose2D(), aim);
+    if (p.status != ViewPlan::Status::kLook) break;
+    planner.looked(p.point, false);   // the looks never show anything new
+  }
+  ASSERT_EQ(p.status, ViewPlan::Status::kStuck) << viewStatusName(p.status);
+  int cut = 0, unseen = 0;
+  for (int i = 0; i < kNumFeatures; ++i) {
+    const Feature& f = t.model().points[i];
+    if (f.valid) continue;
+    ASSERT_TRUE(p.unseeable & (1u << i)) << featureName(static_cast<FeatureId>(i));
+    EXPECT_EQ(p.reason[i], f.seen ? Unseeable::kSeenOnlyCut : Unseeable::kNotFound)
+        << featureName(static_cast<FeatureId>(i));
+    (f.seen ? cut : unseen) += 1;
+  }
+  EXPECT_GT(cut, 0);      // the cut right ends
+  EXPECT_GT(unseen, 0);   // the intersections (side line hidden)
+  EXPECT_STREQ(msg::viewWhyText(static_cast<std::uint8_t>(Unseeable::kSeenOnlyCut)),
+               unseeableName(Unseeable::kSeenOnlyCut));
+}
