@@ -10,6 +10,7 @@
 #include "control/head_kinematics.h"
 #include "tools/sim/camera.h"
 #include "tools/sim/colour_table.h"
+#include "tools/sim/mjcf.h"
 #include "tools/sim/robot_geometry.h"
 #include "tools/sim/simulation.h"
 #include "vision/camera_model.h"
@@ -136,11 +137,11 @@ TEST(SimCamera, RenderedColoursSegmentWithTheRealColourTable) {
   Camera camera(w, CameraEffects(), 7, 1.5);
   static msg::CameraFrame f;
   camera.capture(f, 0, 0);
-  const double top = spec.box.height_mm + 2.0, lx = 100 - 5 - 10;
+  const double top = spec.box.height_mm + kTapeThicknessMm, lx = 100 - 5 - 10;
   struct Probe { const char* what; Eigen::Vector3d p; const char* cls; } probes[] = {
       {"front line", {420 - lx, 0, top}, "pink"},
       {"back line", {420 + lx, 0, top}, "blue"},
-      {"side line", {420, 75, top + 0.3}, "yellow"},
+      {"side line", {420, 75, top + kSideTapeRaiseMm}, "yellow"},
       {"carpet left", floorAt(w, 14, 30), "green"},
       {"carpet right", floorAt(w, 194, 30), "green"},
       {"box top", {420 - 40, -60, spec.box.height_mm}, "unsaturated"},

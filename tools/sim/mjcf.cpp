@@ -260,9 +260,7 @@ std::string makeMjcf(const WorldSpec& spec) {
       << "<geom name=\"box_geom\" type=\"box\" size=\"" << num(hw * kM) << " " << num(hl * kM) << " " << num(hh * kM)
       << "\" mass=\"" << num(b.mass_kg) << "\" rgba=\"" << rgba(b.body) << "\" material=\"matte\" contype=\"1\" "
       << "conaffinity=\"3\" friction=\"" << num(b.friction) << " 0.005 0.0001\"/>\n";
-    // The tape is 0.3 mm thick (half 0.15 mm) on the top face: the lines'
-    // surface is within 0.3 mm of the box height the spec names.
-    const double tape_half_mm = 0.15;
+    const double tape_half_mm = kTapeThicknessMm / 2;
     const double tw = t.tape_width_mm / 2, z = hh + tape_half_mm;
     const double line_half = hl - t.end_inset_mm;
     const double lx = hw - t.edge_inset_mm - tw;
@@ -276,7 +274,7 @@ std::string makeMjcf(const WorldSpec& spec) {
     tape("tape_front", lx, 0, tw, line_half, t.front, 0.0);
     tape("tape_back", -lx, 0, tw, line_half, t.back, 0.0);
     // The width-wise line lies on top where it crosses the others.
-    tape("tape_side", 0, side_y, hw - t.edge_inset_mm, tw, t.side, 0.05);
+    tape("tape_side", 0, side_y, hw - t.edge_inset_mm, tw, t.side, kSideTapeRaiseMm);
     x << "</body>\n";
   }
   x << "</worldbody>\n";

@@ -21,6 +21,11 @@ constexpr double kPhysicsStepS = 0.002;
 
 // Where the occluder (a mocap body "occluder") waits, below the floor (m).
 constexpr double kOccluderParkedZ = -3.0;
+// The tape on the box top: 0.3 mm thick (real tape ~0.1 mm), so the lines'
+// surface is within 0.3 mm of the box height a spec names.  The width-wise
+// line lies on top where it crosses the others, raised by kSideTapeRaiseMm.
+constexpr double kTapeThicknessMm = 0.3;
+constexpr double kSideTapeRaiseMm = 0.05;
 
 std::string makeMjcf(const WorldSpec& spec);
 
