@@ -43,7 +43,8 @@ struct VisionConfig {
   LineParams lines;
   // How far (us) an exposure may be past the newest joint sample for its
   // LineSet to wait for the sensor frame covering it; 0: never wait.  The
-  // simulator's stack sets kSensorWaitUs; the replay harness reads each
+  // OPEN-R Vision object (hal/openr/Vision.cc) and the simulator's stack
+  // set kSensorWaitUs; the replay harness reads each
   // frame's lines synchronously and keeps 0.
   std::uint32_t sensor_wait_us = 0;
 };

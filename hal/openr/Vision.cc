@@ -19,6 +19,10 @@ class Vision : public OObject {
     NEW_ALL_SUBJECT_AND_OBSERVER;
     REGISTER_ALL_ENTRY;
     SET_ALL_READY_AND_NOTIFY_ENTRY;
+    // On the robot camera frames and joint samples arrive in separate
+    // messages: a frame waits (bounded) for the sensor frame covering its
+    // exposure, so its LineSet carries the head angles at exposure.
+    glue_.object.config().sensor_wait_us = hakobu::vision::kSensorWaitUs;
     return glue_.init(subject, numOfSubject, observer, numOfObserver);
   }
   OStatus DoStart(const OSystemEvent&) override {
