@@ -133,10 +133,9 @@ Outcome run(const Start& s, const RunOptions& o) {
   sim::Simulation simulation(scenario, so);
   sim::StackOptions sto;
   sto.target_spec_json = scenario.target_spec_json;
-  // The simulator lays the tape 2 mm thick on the box top (tools/sim/mjcf.cpp:
-  // centre 1 mm above the top, 1 mm half thickness), so the lines lie 2 mm
-  // above the box height; the objects are told the height of the surface
-  // the lines lie on (without it every range comes out ~2 % long).
+  // The objects are told the height of the surface the lines lie on: the
+  // box height plus o.tape_top_mm (0 by default: the simulator's tape is
+  // sim::kTapeThicknessMm = 0.3 mm thin, which the spec's height absorbs).
   {
     const std::size_t k = sto.target_spec_json.find("\"height_mm\":");
     const std::size_t e = sto.target_spec_json.find(',', k);
