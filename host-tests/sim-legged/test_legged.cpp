@@ -16,6 +16,7 @@
 #include "hal/config/errors.h"
 #include "tools/sim/legged.h"
 #include "tools/sim/legged_drive.h"
+#include "host-tests/sim/planner_standin.h"
 #include "tools/sim/scenario.h"
 #include "tools/sim/simulation.h"
 
@@ -63,31 +64,7 @@ class SensorTap : public hal::Object {
   hal::Observer<msg::SensorFrame> in_{this, "Sensor", &SensorTap::onSensor, hal::Overflow::kNewestWins, 4};
 };
 
-// Stands in for Cognition: sends one waypoint queue once odometry flows,
-// keeps the last odometry.
-class Planner : public hal::Object {
- public:
-  Planner() : hal::Object("Cognition") {}
-  msg::WaypointQueue queue{};
-  msg::Odometry last_odo{};
-  std::vector<msg::WaypointStatus> statuses;
-  bool sent = false;
-  void onOdo(const msg::Odometry& o) {
-    last_odo = o;
-    if (!sent) sent = out_.send(queue);
-  }
-  void onStatus(const msg::WaypointStatus& s) { statuses.push_back(s); }
-  hal::Subject<msg::WaypointQueue> out_{this, "Waypoints"};
-  hal::Observer<msg::Odometry> odo_{this, "Odometry", &Planner::onOdo, hal::Overflow::kNewestWins, 4};
-  hal::Observer<msg::WaypointStatus> st_{this, "Status", &Planner::onStatus, hal::Overflow::kReject, 64};
-  void onLines(const msg::LineSet&) {}
-  void onRequest(const msg::PilotRequest&) {}
-  hal::Subject<msg::TargetModel> target_{this, "Target"};
-  hal::Subject<msg::HeadCommand> head_{this, "Head"};
-  hal::Subject<msg::PilotEvent> event_{this, "Event"};
-  hal::Observer<msg::LineSet> lines_{this, "Lines", &Planner::onLines, hal::Overflow::kNewestWins, 2};
-  hal::Observer<msg::PilotRequest> request_{this, "Request", &Planner::onRequest, hal::Overflow::kReject, 4};
-};
+using simtest::Planner;
 
 struct OdometryError {
   double position_mm = 0, heading_rad = 0, walked_mm = 0;

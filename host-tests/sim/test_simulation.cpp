@@ -10,6 +10,7 @@
 
 #include "firmware/locomotion/LocomotionObject.h"
 #include "firmware/log/reader.h"
+#include "host-tests/sim/planner_standin.h"
 #include "tools/sim/simulation.h"
 
 using namespace hakobu;
@@ -19,31 +20,7 @@ namespace {
 
 const std::string kConnect = std::string(HAKOBU_SOURCE_DIR) + "/MS/OPEN-R/MW/CONF/CONNECT.CFG";
 
-// Stands in for Cognition: sends one waypoint queue once the walk is up.
-class Planner : public hal::Object {
- public:
-  Planner() : hal::Object("Cognition") {}
-  msg::WaypointQueue queue{};
-  std::vector<msg::WaypointStatus> statuses;
-  msg::Odometry last_odo{};
-  bool sent = false;
-  void onOdo(const msg::Odometry& o) {
-    last_odo = o;
-    if (!sent) sent = out_.send(queue);
-  }
-  void onStatus(const msg::WaypointStatus& s) { statuses.push_back(s); }
-  hal::Subject<msg::WaypointQueue> out_{this, "Waypoints"};
-  hal::Observer<msg::Odometry> odo_{this, "Odometry", &Planner::onOdo, hal::Overflow::kNewestWins, 4};
-  hal::Observer<msg::WaypointStatus> st_{this, "Status", &Planner::onStatus, hal::Overflow::kReject, 64};
-  // The rest of Cognition's ports, so CONNECT.CFG wires.
-  void onLines(const msg::LineSet&) {}
-  void onRequest(const msg::PilotRequest&) {}
-  hal::Subject<msg::TargetModel> target_{this, "Target"};
-  hal::Subject<msg::HeadCommand> head_{this, "Head"};
-  hal::Subject<msg::PilotEvent> event_{this, "Event"};
-  hal::Observer<msg::LineSet> lines_{this, "Lines", &Planner::onLines, hal::Overflow::kNewestWins, 2};
-  hal::Observer<msg::PilotRequest> request_{this, "Request", &Planner::onRequest, hal::Overflow::kReject, 4};
-};
+using simtest::Planner;
 
 Scenario quiet() {
   Scenario s = parseScenario(R"({"name": "t", "box": {"x_mm": 900}})", "test");

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "hal/ers7/robot.h"
+#include "host-tests/vision/line_rig.h"
 #include "host-tests/vision/render.h"
 #include "vision/lines.h"
 
@@ -22,16 +23,7 @@ using namespace hakobu;
 using namespace hakobu::vision;
 
 TEST(LinesSliver, EndSlabWithoutWidthDoesNotDivideByZero) {
-  struct Rig {
-    ColorTable table;
-    std::vector<std::uint8_t> frame = std::vector<std::uint8_t>(ers7::kFrameBytes);
-    SegmentBuffers seg;
-    LineBuffers lines;
-    LineParams params;
-  };
-  auto rig = std::make_unique<Rig>();
-  vtest::makeSyntheticTable(rig->table);
-  rig->params.color_mask = vtest::kTapeMask;
+  auto rig = std::make_unique<vtest::LineRig>();
   vtest::Scene s;
   s.background = vtest::prototype(vtest::kSurface);
   const vtest::Yuv pink = vtest::prototype(vtest::kPink);
@@ -49,9 +41,7 @@ TEST(LinesSliver, EndSlabWithoutWidthDoesNotDivideByZero) {
       {108.14117167223002, 79.852458647730856, 107.17985136752694, 62.697196022894559, 104.26344912977748,
        62.86062090009645, 105.22476943448056, 80.015883524932747}};
   for (const auto& p : q) s.polys.push_back(vtest::quad(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], pink));
-  vtest::render(s, 0, 1, rig->frame.data());
-  ASSERT_TRUE(segment(rig->table, bandView(rig->frame.data()), rig->seg));
-  extractLines(rig->seg, rig->table, rig->params, rig->lines);   // SIGFPE here before 9c2a8a8
+  rig->run(s, 0, 1);   // SIGFPE in extractLines here before 9c2a8a8
 
   // Sane output: lines inside the frame, of sensible width, and the tape's
   // line from its start to no further than the blob's far side.

@@ -10,6 +10,7 @@
 
 #include "hal/ers7/robot.h"
 #include "host-tests/vision/alloc_count.h"
+#include "host-tests/vision/line_rig.h"
 #include "host-tests/vision/render.h"
 #include "vision/fixed_math.h"
 #include "vision/lines.h"
@@ -21,22 +22,7 @@ using vtest::TruthLine;
 
 namespace {
 
-struct Rig {
-  ColorTable table;
-  std::vector<std::uint8_t> frame = std::vector<std::uint8_t>(ers7::kFrameBytes);
-  SegmentBuffers seg;
-  LineBuffers lines;
-  LineParams params;
-  Rig() {
-    vtest::makeSyntheticTable(table);
-    params.color_mask = vtest::kTapeMask;
-  }
-  void run(const Scene& s, int noise, std::uint32_t seed = 1) {
-    vtest::render(s, noise, seed, frame.data());
-    ASSERT_TRUE(segment(table, bandView(frame.data()), seg));
-    extractLines(seg, table, params, lines);
-  }
-};
+using Rig = vtest::LineRig;
 
 double px(std::int32_t q8) { return q8 / 256.0; }
 
