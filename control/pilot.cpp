@@ -689,8 +689,8 @@ void Pilot::decideLook(std::uint64_t now) {
   finish(msg::PilotEvent::kSuccess, msg::PilotEvent::kNone, "model complete", 0.0, 0.0, now);
 }
 
-bool Pilot::approachStep(const GotoParams& gp, std::uint64_t now) {
-  const GotoStep step = pilot::planGotoStep(box_, robotPose(), gp, fp_);
+bool Pilot::approachStep(const Box& box, const GotoParams& gp, std::uint64_t now) {
+  const GotoStep step = pilot::planGotoStep(box, robotPose(), gp, fp_);
   if (step.phase == GotoStep::kArrived) return true;
   phase_ = Phase::kApproach;
   const msg::Waypoint w = egocentric(robotPose(), step.target);
@@ -698,20 +698,28 @@ bool Pilot::approachStep(const GotoParams& gp, std::uint64_t now) {
   return false;
 }
 
+Box Pilot::gotoBox() const {
+  const int seen_line = model_.front_line_mm > 0.0f && !(model_.back_line_mm > 0.0f)   ? 1
+                        : model_.back_line_mm > 0.0f && !(model_.front_line_mm > 0.0f) ? -1
+                                                                                     : 0;
+  return pilot::assumedOutline(box_, seen_line, tune_.unmeasured_depth_mm);
+}
+
 void Pilot::decideGoto(std::uint64_t now) {
+  const Box box = gotoBox();
   Vec2 goal(req_.goal_x_mm, req_.goal_y_mm);
-  if (std::isnan(req_.goal_x_mm)) goal = Vec2(backGoalX(static_cast<float>(box_.size_x_mm),
+  if (std::isnan(req_.goal_x_mm)) goal = Vec2(backGoalX(static_cast<float>(box.size_x_mm),
                                                         static_cast<float>(tune_.standoff_mm)), 0.0);
   // The robot's origin cannot stand closer to the outline than its half width.
-  if (pilot::outlineDistance(box_, pilot::fromObject(box_, goal)) < fp_.half_width_mm) {
+  if (pilot::outlineDistance(box, pilot::fromObject(box, goal)) < fp_.half_width_mm) {
     finish(msg::PilotEvent::kFailure, msg::PilotEvent::kUnreachable, "goal overlaps the box", 0.0, 0.0, now);
     return;
   }
   const GotoParams gp = gotoParams(goal, std::isnan(req_.goal_theta_rad) ? kNaN : req_.goal_theta_rad,
                                    tune_.arrive_mm, tune_.arrive_rad);
-  if (approachStep(gp, now)) {
+  if (approachStep(box, gp, now)) {
     if (!confirmed(now)) return;
-    const Pose g = pilot::gotoGoal(box_, gp);
+    const Pose g = pilot::gotoGoal(box, gp);
     const Pose r = robotPose();
     char text[48];
     const double e = std::hypot(g.x - r.x, g.y - r.y);
@@ -943,7 +951,7 @@ bool Pilot::strokeOrApproach(const Vec2& start_obj, double alpha, const PushPrim
       }
     }
     const GotoParams gp = gotoParams(start_obj, alpha, tune_.push_start_mm, tune_.push_start_rad);
-    if (!approachStep(gp, now)) return true;
+    if (!approachStep(box_, gp, now)) return true;
     pushing_ = true;
   }
   if (!have_start_) {   // the push begins here

@@ -86,6 +86,11 @@ struct PilotTuning {
   // looks at the box again and re-models (us; 0: never).
   std::uint64_t look_around_us = 4000000;
   int max_look_arounds = 2;            // per request
+  // A model with no depth yet (one length-wise line seen): GotoTarget plans
+  // around the box as this deep behind the seen line (the eval's boxes are
+  // 80-200 mm deep), so the safe circle is not measured from the seen face
+  // while the rest of the box stands nearer (mm).
+  double unmeasured_depth_mm = 200.0;
 };
 
 class Pilot {
@@ -148,7 +153,9 @@ class Pilot {
   void decidePushToPose(std::uint64_t now);
   void decideLook(std::uint64_t now);
   // Walks one approach step toward goal (object-centric); true when arrived.
-  bool approachStep(const pilot::GotoParams& gp, std::uint64_t now);
+  bool approachStep(const pilot::Box& box, const pilot::GotoParams& gp, std::uint64_t now);
+  // The box GotoTarget plans around: box_, given a depth when it has none.
+  pilot::Box gotoBox() const;
   // One push stroke along prim for travel_mm after contact; false when the
   // robot is not placed for it (the caller approaches first).
   // false when the request ended.

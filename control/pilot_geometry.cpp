@@ -147,6 +147,21 @@ bool footprintTouches(const Box& box, const Pose& robot, const Footprint& fp) {
   return !separated(a, b) && !separated(b, a);
 }
 
+Box assumedOutline(const Box& seen, int seen_line, double depth_mm) {
+  if (seen.size_x_mm >= 1.0 || !(depth_mm > 0.0)) return seen;
+  Box b = seen;
+  if (seen_line == 0) {
+    b.size_x_mm = 2.0 * depth_mm;
+    return b;
+  }
+  // The seen edge stays where it is; the centre moves half the depth into the box.
+  const double shift = seen_line > 0 ? -0.5 * depth_mm : 0.5 * depth_mm;
+  const Vec2 c = fromObject(seen, {shift, 0.0});
+  b.pose = Pose(c.x(), c.y(), seen.pose.theta);
+  b.size_x_mm = depth_mm;
+  return b;
+}
+
 Pose gotoGoal(const Box& box, const GotoParams& p) {
   const Vec2 g = fromObject(box, p.goal_object);
   double th;

@@ -66,6 +66,14 @@ double segmentClearance(const Box& box, const Vec2& a, const Vec2& b);
 // True when the robot footprint at pose overlaps the box outline.
 bool footprintTouches(const Box& box, const Pose& robot, const Footprint& fp);
 
+// The outline to plan around when the model has no depth (size_x_mm about
+// 0: only one of the length-wise lines was seen, so the model's centre sits
+// on that line's box edge).  The box lies behind a seen front line (toward
+// its own -x) or ahead of a seen back line (toward +x): assume it depth_mm
+// deep on that side.  seen_line: +1 the front line, -1 the back line, 0 not
+// known (depth_mm on both sides).  A box with a depth is returned unchanged.
+Box assumedOutline(const Box& seen, int seen_line, double depth_mm);
+
 // ---- Approach (GotoTarget) --------------------------------------------------
 struct GotoParams {
   Vec2 goal_object;        // positionRelativeToTarget, object-centric (mm)

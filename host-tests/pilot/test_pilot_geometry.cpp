@@ -114,6 +114,76 @@ TEST(PilotGeometry, ApproachWalksAroundWithoutTouchingAndEndsAtTheGoal) {
   }
 }
 
+// Walks planGotoStep's steps from r (straight, in 10 pieces each) planning
+// around `plan` and counts the pieces where the footprint overlaps `truth`.
+int touchesOnTheWay(const Box& plan, const Box& truth, Pose r, const GotoParams& p, Pose* end) {
+  const Footprint fp = defaultFootprint();
+  int touches = 0;
+  for (int n = 0; n < 200; ++n) {
+    const GotoStep st = planGotoStep(plan, r, p, fp);
+    if (st.phase == GotoStep::kArrived) break;
+    for (int i = 1; i <= 10; ++i) {
+      const double f = i / 10.0;
+      const Pose q(r.x + (st.target.x - r.x) * f, r.y + (st.target.y - r.y) * f,
+                   r.theta + angleDiff(st.target.theta, r.theta) * f);
+      if (footprintTouches(truth, q, fp)) ++touches;
+    }
+    r = st.target;
+  }
+  *end = r;
+  return touches;
+}
+
+TEST(PilotGeometry, ModelWithoutDepthIsPlannedAroundAsADeepBoxBehindTheSeenLine) {
+  // MuJoCo goto trial 187 (seed 1): a 190 mm deep box whose model had only
+  // its back line (width 0, centre on the back edge) while the robot came
+  // round its front: 300 mm from the back edge is 110 mm from the front face,
+  // and the chest reaches 120 mm ahead of the robot's origin.
+  const double depth = 190.0;
+  int depthless_touches = 0;
+  for (int k = 0; k < 8; ++k) {
+    const Box truth = makeBox(-120.0 + 10.0 * k, 110.0, -0.83 + 0.8 * k, depth, 260.0);
+    for (int seen = -1; seen <= 1; seen += 2) {
+      // The model: the seen line's edge, no depth (seen = -1: the back line).
+      const Vec2 edge = fromObject(truth, Vec2(0.5 * depth * seen, 0.0));
+      const Box model = makeBox(edge.x(), edge.y(), truth.pose.theta, 0.0, 260.0);
+      const Box assumed = assumedOutline(model, seen, 200.0);
+      ASSERT_NEAR(assumed.size_x_mm, 200.0, 1e-9);
+      ASSERT_NEAR(assumed.size_y_mm, 260.0, 1e-9);
+      ASSERT_NEAR(angleDiff(assumed.pose.theta, truth.pose.theta), 0.0, 1e-12);
+      // The seen edge stays; the true box lies inside the assumed outline.
+      EXPECT_NEAR(outlineDistance(assumed, edge), 0.0, 1e-6);
+      for (double ox : {-0.5, 0.5})
+        for (double oy : {-0.5, 0.5})
+          EXPECT_LE(outlineDistance(assumed, fromObject(truth, Vec2(ox * depth, oy * 260.0))), 1e-6);
+      // Start on the unseen side, 440 mm out; goal beside the box (object +y).
+      const Vec2 s = fromObject(truth, Vec2(-440.0 * seen, 40.0));
+      const Vec2 goal_world = fromObject(truth, Vec2(-250.0 * seen, 304.0));
+      const Pose r0(s.x(), s.y(), std::atan2(truth.pose.y - s.y(), truth.pose.x - s.x()));
+      GotoParams p = params(toObject(assumed, goal_world));
+      Pose end;
+      EXPECT_EQ(touchesOnTheWay(assumed, truth, r0, p, &end), 0) << "box " << k << " seen " << seen;
+      EXPECT_LT(std::hypot(end.x - goal_world.x(), end.y - goal_world.y()), 15.0);
+      p = params(toObject(model, goal_world));
+      depthless_touches += touchesOnTheWay(model, truth, r0, p, &end);
+    }
+  }
+  EXPECT_GT(depthless_touches, 0);   // what the depthless model did
+  // seen_line 0 (not known): deep on both sides; a box with a depth unchanged.
+  const Box flat = makeBox(10.0, 20.0, 0.5, 0.0, 300.0);
+  const Box both = assumedOutline(flat, 0, 200.0);
+  EXPECT_NEAR(both.size_x_mm, 400.0, 1e-9);
+  EXPECT_NEAR(both.pose.x, 10.0, 1e-9);
+  EXPECT_NEAR(both.pose.y, 20.0, 1e-9);
+  const Box deep = makeBox(10.0, 20.0, 0.5, 150.0, 300.0);
+  const Box same = assumedOutline(deep, 1, 200.0);
+  EXPECT_EQ(same.size_x_mm, 150.0);
+  EXPECT_EQ(same.pose.x, 10.0);
+  // The front line seen: the box lies behind it (toward its own -x).
+  const Box front = assumedOutline(flat, 1, 200.0);
+  EXPECT_NEAR(toObject(flat, Vec2(front.pose.x, front.pose.y)).x(), -100.0, 1e-9);
+}
+
 TEST(PilotGeometry, DirectApproachWithinApproachAngleAndBackOffWhenTooClose) {
   const Box b = makeBox(0.0, 0.0, 0.0, 300.0, 200.0);
   const Footprint fp = defaultFootprint();
