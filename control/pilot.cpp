@@ -181,6 +181,8 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   have_anchor_ = false;
   contact_travel_mm_ = 0.0;
   jump_waits_ = 0;
+  have_prev_goto_box_ = false;
+  near_waits_ = 0;
   verify_armed_ = false;
   remeasure_ = false;
   verifications_ = 0;
@@ -717,10 +719,27 @@ void Pilot::decideGoto(std::uint64_t now) {
   }
   const GotoParams gp = gotoParams(goal, std::isnan(req_.goal_theta_rad) ? kNaN : req_.goal_theta_rad,
                                    tune_.arrive_mm, tune_.arrive_rad);
+  const bool had_prev = have_prev_goto_box_;
+  const Box prev = prev_goto_box_;
+  prev_goto_box_ = box;
+  have_prev_goto_box_ = true;
+  const Pose r = robotPose();
+  const GotoStep step = pilot::planGotoStep(box, r, gp, fp_);
+  if (step.phase != GotoStep::kArrived && had_prev && near_waits_ < tune_.near_waits) {
+    const double chest_now = pilot::outlineDistance(box, Vec2(r.x, r.y)) - fp_.front_mm;
+    const double chest_end = pilot::outlineDistance(box, Vec2(step.target.x, step.target.y)) - fp_.front_mm;
+    const bool agree = std::hypot(box.pose.x - prev.pose.x, box.pose.y - prev.pose.y) <= tune_.verify_agree_mm &&
+                       std::fabs(angleDiff(box.pose.theta, prev.pose.theta)) <= tune_.verify_agree_rad;
+    if (chest_end < tune_.near_chest_mm && chest_end < chest_now - 5.0 && !agree) {
+      ++near_waits_;
+      enterModel(now, now + tune_.settle_us);
+      return;
+    }
+  }
+  near_waits_ = 0;
   if (approachStep(box, gp, now)) {
     if (!confirmed(now)) return;
     const Pose g = pilot::gotoGoal(box, gp);
-    const Pose r = robotPose();
     char text[48];
     const double e = std::hypot(g.x - r.x, g.y - r.y);
     const double et = angleDiff(g.theta, r.theta);

@@ -91,6 +91,14 @@ struct PilotTuning {
   // 80-200 mm deep), so the safe circle is not measured from the seen face
   // while the rest of the box stands nearer (mm).
   double unmeasured_depth_mm = 200.0;
+  // GotoTarget: a step that ends with the chest nearer the outline than
+  // this, and nearer than now, is walked only on a model that agrees with
+  // the previous decision's (verify_agree_mm / _rad); otherwise the Pilot
+  // models again first (at most near_waits times in a row).  Views from
+  // beside a box jump by 50-60 mm along it, and the goal leaves the chest
+  // about 50 mm from the face (mm).
+  double near_chest_mm = 120.0;
+  int near_waits = 3;
 };
 
 class Pilot {
@@ -237,6 +245,9 @@ class Pilot {
   double last_turn_ratio_ = 1.0;     // observed / predicted turn of the last stroke
   int stroke_count_for_shift_ = 0;
   int jump_waits_ = 0;
+  pilot::Box prev_goto_box_;         // GotoTarget: the box of the previous decision
+  bool have_prev_goto_box_ = false;
+  int near_waits_ = 0;
   int avg_n_ = 0;                 // views averaged for the next decision
   double avg_x_ = 0.0, avg_y_ = 0.0, avg_c_ = 0.0, avg_s_ = 0.0;
   std::uint64_t avg_last_us_ = 0;

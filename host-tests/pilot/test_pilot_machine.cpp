@@ -43,6 +43,13 @@ struct ExactWorld {
   double unresolved_within_mm = -1.0;
   double lent_s = 0.0;        // time the Pilot lent the head to view planning
   int head_while_lent = 0;    // head commands the Pilot sent while it had lent the head
+  // Views taken with the chest nearer the outline than odd_near_mm: the
+  // first odd_views of them place the box odd_shift off (object frame), as
+  // MuJoCo views from close beside a box jump along it.
+  double odd_near_mm = -1.0;
+  int odd_views = 0;
+  Vec2 odd_shift{0.0, 0.0};
+  int touches = 0;            // waypoints that ended with the footprint on the box
   std::uint64_t now = 0;
   std::uint32_t queue_id = 0;
   std::uint8_t queue_state = msg::WaypointStatus::kIdle;
@@ -80,6 +87,7 @@ struct ExactWorld {
       if (w.kind == msg::Waypoint::kEgocentric && w.x_mm < 0.0f && w.y_mm == 0.0f) ++back_walks;
       distance += std::hypot(step.x, step.y);
       robot = robot * step;
+      if (pilot::footprintTouches(box, robot, fp)) ++touches;
     }
     queue_state = msg::WaypointStatus::kRunning;
     busy_until = now + 500000;
@@ -119,7 +127,13 @@ struct ExactWorld {
         m.timestamp_us = now;
         m.present = 1;
         m.resolved = 1;
-        const Box& b = count_views ? seen : box;
+        Box b = count_views ? seen : box;
+        if (odd_near_mm > 0.0 && odd_views > 0 &&
+            pilot::outlineDistance(box, Vec2(robot.x, robot.y)) - pilot::defaultFootprint().front_mm < odd_near_mm) {
+          --odd_views;
+          const Vec2 c = b.pose.transform(odd_shift);
+          b.pose = Pose(c.x(), c.y(), b.pose.theta);
+        }
         m.x_mm = static_cast<float>(b.pose.x);
         m.y_mm = static_cast<float>(b.pose.y);
         const bool flipped = flip_after_s >= 0.0 && now > flip_after_s * 1e6;
@@ -190,6 +204,33 @@ TEST(PilotMachine, GotoBackOfBoxEndsWithOneSuccessAtTheGoal) {
   EXPECT_LT(std::fabs(angleDiff(w.box.pose.theta, w.robot.theta)), 0.05);   // facing the box
   EXPECT_EQ(w.run(p, 5.0), 0);   // nothing more
   EXPECT_GE(p.verifications(), 1);   // re-modelled standing at the goal before claiming it
+}
+
+// MuJoCo goto trial 43 (seed 1): standing at the goal, 50 mm from the box
+// side, a batch of views placed the box 55-60 mm farther along and the
+// Pilot walked that into it.  A step that takes the chest nearer than
+// near_chest_mm waits for a model agreeing with the previous decision's.
+TEST(PilotMachine, GotoStepTowardTheBoxWaitsForAModelThatAgrees) {
+  for (int guard = 0; guard < 2; ++guard) {
+    ExactWorld w = frontOfBox();
+    w.odd_near_mm = 150.0;
+    w.odd_views = 8;
+    w.odd_shift = Vec2(80.0, 0.0);   // away from the robot coming to the back face
+    PilotTuning t;
+    if (guard == 0) t.near_waits = 0;
+    Pilot p(t);
+    const msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kGotoTarget, 9);
+    ASSERT_EQ(w.run(p, 300.0, &r), 1);
+    EXPECT_EQ(w.odd_views, 0);   // the odd views were seen
+    if (guard == 0) {
+      EXPECT_GT(w.touches, 0);   // without the wait: walked into the box
+    } else {
+      EXPECT_EQ(w.touches, 0);
+      EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+      const Vec2 g = w.box.pose.transform(Vec2(backGoalX(200.0f, 60.0f), 0.0));
+      EXPECT_LT(std::hypot(w.robot.x - g.x(), w.robot.y - g.y()), 15.0);
+    }
+  }
 }
 
 // The success claim needs a second, fresh model from where the robot
