@@ -609,6 +609,26 @@ void TargetTracker::finish() {
   model_.line_mm[1] = b_seen ? norm(P[kBackLeft].p - P[kBackRight].p) : 0;
   model_.present = true;
   deriveOutline(spec_, 0, 0, &model_);
+  // Along the box: where the merged front and back lines' real ends
+  // disagree by more than a merged end's noise, the shorter was cut (an end
+  // vision took for real where a shadow, an occluder or the perspective's
+  // slant at a corner cut the tape), as deriveOutline takes it beyond a
+  // single view's noise (15 mm); averaged over views, the ends are precise
+  // enough to see a smaller cut.
+  if (model_.length_known) {
+    const Vec2 yh = rot90(unitFromAngle(heading));
+    auto side = [&](FeatureId a, FeatureId b, float out) {
+      const float ya = dot(P[a].p, yh), yb = dot(P[b].p, yh);
+      if (!(P[a].valid && P[b].valid)) return P[a].valid ? ya : yb;
+      // (Until both are averaged over views, one view's margin.)
+      const bool averaged = P[a].observations > 1 && P[b].observations > 1;
+      if (std::fabs(ya - yb) <= (averaged ? params_.merged_end_disagree_mm : 15.0f)) return 0.5f * (ya + yb);
+      return (ya - yb) * out > 0 ? ya : yb;
+    };
+    const float yl = side(kFrontLeft, kBackLeft, 1.0f), yr = side(kFrontRight, kBackRight, -1.0f);
+    model_.length_mm = spec_.lengthFromLine(yl - yr);
+    model_.centre = model_.centre + (0.5f * (yl + yr) - dot(model_.centre, yh)) * yh;
+  }
   // The outline is measured along the merged lines; the orientation is the
   // views' (ends averaged from different head poses carry the projection's
   // pose-dependent errors into the direction between them); recomputed,

@@ -58,6 +58,10 @@ struct MergeParams {
   float drift_gate_mm = 100;     // a drift correction beyond max(this, 4 sigma) is not believed
   float drift_gate_rad = 0.35f;  // ... in heading
   float odometry_sigma_scale = 1;// the odometry's sigmas are taken times this
+  // The merged front and back lines' real ends at one side of the box
+  // farther apart than this: the shorter was cut (deriveOutline: 15 mm in
+  // one view).
+  float merged_end_disagree_mm = 9;
 };
 
 // The odometry's 1-sigma uncertainty at a view's exposure (Odometry message).

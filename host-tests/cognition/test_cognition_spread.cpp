@@ -4,8 +4,8 @@
 // issue #5's accuracy targets.
 //   - single views: median length and width error <= 5 mm, median
 //     orientation error <= 2 deg, no confidently wrong orientation;
-//   - merging a look-around: width better than the look-around's own median
-//     single view, length and orientation about it (a per-scene bias), at
+//   - merging a look-around: length and width better than the look-around's
+//     own median single view, orientation about it (a per-scene bias), at
 //     least as good in most look-arounds;
 //   - close behind the box (push positions, the box partly in view): no
 //     confident wrong size and no confidently wrong orientation, single or
@@ -81,18 +81,25 @@ TEST(CognitionSpread, SingleViewsAndMergedLookAroundsMeetTheTargets) {
   ASSERT_GE(m.width_n, m.n / 2);
   // Merging against each look-around's own single views (same scene, same
   // robot pose): the width (lines' spacing averaged over views) is better;
-  // the length and the orientation carry the scene's own bias (the
-  // projection's error at this robot pose, the same in every view of the
-  // look-around), which averaging views cannot remove: merged is about the
-  // look-around's median single view there (medians over the logs, seed 5:
-  // length 4.60 vs 4.27 mm - worse, orientation 0.81 vs 0.88 deg, width
-  // 1.22 vs 1.60 mm), asserted with that margin; and in most look-arounds
-  // merging is at least as good as their median single view (length 26 of
-  // 49 - barely, orientation 39 of 62, width 45 of 61).
+  // the length is better too, as the merged front and back lines' ends are
+  // precise enough to show a cut end taken for real that one view's noise
+  // hides (TargetTracker: merged_end_disagree_mm); the orientation carries
+  // the scene's own bias (the projection's error at this robot pose, the
+  // same in every view of the look-around), which averaging views cannot
+  // remove: merged is about the look-around's median single view there
+  // (medians over the logs, seed 5: length 3.65 vs 4.27 mm, orientation
+  // 0.81 vs 0.88 deg, width 1.22 vs 1.60 mm), asserted with that margin; and
+  // in most look-arounds merging is at least as good as their median single
+  // view (length 30 of 49, orientation 39 of 62, width 44 of 61).
   const replay::PairedSummary p = replay::comparePerLog(eval.views(), eval.merged());
+  std::printf("paired medians: length merged %.2f vs single %.2f mm (%zu of %zu), width %.2f vs %.2f mm, "
+              "orientation %.3f vs %.3f deg\n",
+              p.length.merged_med, p.length.single_med, p.length.wins, p.length.n, p.width.merged_med,
+              p.width.single_med, p.heading.merged_med, p.heading.single_med);
   ASSERT_GE(p.width.n, m.n / 2);
+  ASSERT_GE(p.length.n, m.n / 2);
   EXPECT_LT(p.width.merged_med, 0.9 * p.width.single_med) << "merging must beat the look-around's single views";
-  EXPECT_LE(p.length.merged_med, 1.1 * p.length.single_med);
+  EXPECT_LT(p.length.merged_med, p.length.single_med) << "merging must beat the look-around's single views";
   EXPECT_LE(p.heading.merged_med, 1.05 * p.heading.single_med);
   EXPECT_GT(2 * p.length.wins, p.length.n);
   EXPECT_GT(2 * p.width.wins, p.width.n);
