@@ -81,6 +81,8 @@ double rayToBox(const Box& box, const Vec2& o, double heading) {
   return t0;
 }
 
+constexpr double kNearGoalMm = 100.0;   // planGotoStep: within this of the goal, no back-off
+
 }  // namespace
 
 Footprint defaultFootprint() {
@@ -201,6 +203,15 @@ GotoStep planGotoStep(const Box& box, const Pose& robot, const GotoParams& p,
   // Inside the safe circle and not yet at the goal bearing: back out
   // radially first (moving away from the centre of a convex outline never
   // comes nearer to it), still facing the box.
+  // Near the goal, with the straight way there never nearer the outline
+  // than the goal itself: walk it (backing out to the safe circle from the
+  // goal's neighbourhood on a jittering bearing oscillates).
+  if (clearance < p.safe_distance_mm - 60.0 && pos_err < kNearGoalMm &&
+      segmentClearance(box, r, g) >= outlineDistance(box, g) - 5.0) {
+    step.phase = GotoStep::kDirect;
+    step.target = goal;
+    return step;
+  }
   if (clearance < p.safe_distance_mm - 60.0) {
     step.phase = GotoStep::kBackOff;
     const Vec2 out = safeCirclePoint(box, robot_bearing, p.safe_distance_mm);

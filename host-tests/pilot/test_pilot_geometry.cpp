@@ -201,6 +201,33 @@ TEST(PilotGeometry, DirectApproachWithinApproachAngleAndBackOffWhenTooClose) {
   EXPECT_NEAR(st.target.y, 0.0, 1e-6);
 }
 
+// MuJoCo goto trial 123 (seed 1): a few cm from a goal 168 mm in front of
+// the box, a jittering model put the bearing error past the approach angle
+// and the robot backed out to the safe circle, came back, and again, until
+// the time limit.  Near the goal, with the straight way no nearer the box
+// than the goal, it walks there; farther off or past the box it backs off.
+TEST(PilotGeometry, NearTheGoalInsideTheSafeCircleWalksToItInsteadOfBackingOff) {
+  const Box b = makeBox(0.0, 0.0, 0.4, 112.0, 330.0);
+  const Footprint fp = defaultFootprint();
+  const GotoParams p = params(Vec2(224.0, 0.0));
+  const Pose g = gotoGoal(b, p);
+  for (double side : {-1.0, 1.0}) {
+    // 60 mm beside the goal, along the face: bearing error about 0.27 rad.
+    const Vec2 s = b.pose.transform(Vec2(224.0, 60.0 * side));
+    const Pose r(s.x(), s.y(), g.theta + 0.1);
+    ASSERT_GT(std::fabs(bearingError(b, s, Vec2(g.x, g.y))), p.approach_angle_rad);
+    const GotoStep st = planGotoStep(b, r, p, fp);
+    EXPECT_EQ(st.phase, GotoStep::kDirect) << side;
+    EXPECT_NEAR(std::hypot(st.target.x - g.x, st.target.y - g.y), 0.0, 1e-6);
+    EXPECT_NEAR(angleDiff(st.target.theta, g.theta), 0.0, 1e-9);
+    Pose end;
+    EXPECT_EQ(touchesOnTheWay(b, b, r, p, &end), 0);
+  }
+  // 150 mm off the goal: back off as before.
+  const Vec2 far = b.pose.transform(Vec2(224.0, 150.0));
+  EXPECT_EQ(planGotoStep(b, Pose(far.x(), far.y(), g.theta), p, fp).phase, GotoStep::kBackOff);
+}
+
 // Pushes in every direction: the box heading and the push angle both sweep
 // the full circle, the robot sits left or right of the line.
 TEST(PilotGeometry, SideOfLineAndSidestepSignForPushesInAllDirections) {
