@@ -196,15 +196,26 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
         const Box b = trueBox(s, spec);
         const msg::TargetModel& m = console.lastTarget();
         const Pose bel = believed();
+        // The Pilot's belief of the box in the true world: its drift-corrected
+        // world frame is the odometry frame the request began in.
+        const control::Pose2D& wo = pilot.worldFromOdom();
+        const control::Pose2D& pb = pilot.box().pose;
+        const Pose bb = w.robot * Pose(wo.x, wo.y, wo.theta) * Pose(pb.x, pb.y, pb.theta);
+        // What cognition sees against the truth, both in the robot's own
+        // frame (the box's heading taken modulo a half turn).
+        const Pose rel = r.inverse() * b.pose;
+        Pose seen = (w.robot.inverse() * bel).inverse() * Pose(m.x_mm, m.y_mm, m.orientation_rad);
+        if (std::fabs(control::angleDiff(seen.theta, rel.theta)) > 1.5707963) seen.theta += 3.14159265358979;
         std::fprintf(o.trace,
                      "t %6.2f phase %d state %d cycles %3d | truth robot (%5.0f %5.0f %6.1f) box (%5.0f %5.0f %6.1f)"
                      " touch %d | odometry off %3.0f mm %5.1f deg | model %s views %u (%5.0f %5.0f %6.1f) %3.0fx%3.0f"
-                     " res %d missing %02x view %u\n",
+                     " res %d missing %02x view %u | belief box (%5.0f %5.0f %6.1f) | seen off %3.0f mm %5.1f deg\n",
                      t, last_phase, st, last_cycles, r.x, r.y, r.theta * 57.2958, b.pose.x, b.pose.y,
                      b.pose.theta * 57.2958, touch ? 1 : 0, std::hypot(bel.x - r.x, bel.y - r.y),
                      control::angleDiff(bel.theta, r.theta) * 57.2958, console.haveTarget() && m.present ? "yes" : "no ",
                      m.views, m.x_mm, m.y_mm, m.orientation_rad * 57.2958, m.length_mm, m.width_mm, m.resolved,
-                     m.missing, m.view_status);
+                     m.missing, m.view_status, bb.x, bb.y, bb.theta * 57.2958, std::hypot(seen.x - rel.x, seen.y - rel.y),
+                     control::angleDiff(seen.theta, rel.theta) * 57.2958);
       }
     }
     max_tilt = std::max(max_tilt, s.world().boxTilt());
