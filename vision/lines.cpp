@@ -555,18 +555,35 @@ EndState judgeEnd(const SegmentBuffers& seg, const LinePiece& p, std::int32_t t_
   };
   auto inside = [&](std::int32_t x, std::int32_t y) { return x >= 0 && y >= 0 && x < W && y < H; };
   // The surface beside the line, a little inside the end.
-  std::uint32_t flank = 0;   // bit set of classes
+  auto flankAt = [&](std::int32_t depth_q8) {
+    std::uint32_t f = 0;   // bit set of classes
+    for (int side = -1; side <= 1; side += 2)
+      for (int k = 0; k < 2; ++k) {
+        std::int32_t x, y;
+        at(-depth_q8, side * (hw + (2 + 2 * k) * 256), x, y);
+        if (!inside(x, y)) continue;
+        const int c = seg.classAt(x >> 8, y >> 8);
+        if (c != p.color) f |= std::uint32_t{1} << c;
+      }
+    return f;
+  };
   const std::int32_t back = hw > 2 * 256 ? hw : 2 * 256;
-  for (int side = -1; side <= 1; side += 2)
-    for (int k = 0; k < 2; ++k) {
-      std::int32_t x, y;
-      at(-back, side * (hw + (2 + 2 * k) * 256), x, y);
-      if (!inside(x, y)) continue;
-      const int c = seg.classAt(x >> 8, y >> 8);
-      if (c != p.color) flank |= std::uint32_t{1} << c;
-    }
+  const std::uint32_t flank = flankAt(back);
+  // And deeper in (within the piece: half its length at most): the surface
+  // the tape lies on flanks it there too.  A class beside the line only
+  // near the end may be the floor past a nearby box corner (a real end)
+  // or what cut the line, e.g. a crossing tape whose edge the perspective
+  // slants past the end on one side (the box's side line cutting the front
+  // line, the rest out of the image): so beyond a real end the steady
+  // surface must show too (at a corner the floor may take most of it).
+  std::uint32_t steady = flank;
+  const std::int32_t deep = back + 4 * hw + 2 * 256;
+  if (2 * deep <= p.hi_q8 - p.lo_q8) {
+    const std::uint32_t deeper = flankAt(deep);
+    if (deeper & flank) steady = deeper & flank;
+  }
   // Beyond the end: three depths by three offsets across the tape.
-  int surface = 0, total = 0;
+  int surface = 0, total = 0, on_steady = 0;
   for (int i = 0; i < 3; ++i)
     for (int j = -1; j <= 1; ++j) {
       std::int32_t x, y;
@@ -578,6 +595,7 @@ EndState judgeEnd(const SegmentBuffers& seg, const LinePiece& p, std::int32_t t_
       const int c = seg.classAt(x >> 8, y >> 8);
       ++total;
       if (c != p.color && (flank >> c & 1u)) ++surface;
+      if (c != p.color && (steady >> c & 1u)) ++on_steady;
     }
   // The end cap itself must lie inside the image with a pixel to spare.
   for (int j = -1; j <= 1; j += 2) {
@@ -586,7 +604,8 @@ EndState judgeEnd(const SegmentBuffers& seg, const LinePiece& p, std::int32_t t_
     if (!inside(x, y)) return EndState::kBorder;
   }
   if (flank == 0) return EndState::kUnknown;
-  return surface * 9 >= total * 8 ? EndState::kFree : EndState::kOccluded;   // 8 of 9 when all seen
+  // 8 of 9 when all seen, the steady surface among them.
+  return surface * 9 >= total * 8 && on_steady > 0 ? EndState::kFree : EndState::kOccluded;
 }
 
 }  // namespace

@@ -217,6 +217,15 @@ TEST(Lines, ValidityCases) {
     addTape(s, 153, 20, 153, 120, 6, 6, kOrange, true, true);
     cases.push_back({"other line at end 2", s, EndState::kFree, EndState::kOccluded, false});
   }
+  {  // a crossing line slanted by perspective ends it: near the end its edge
+     // flanks one side of the line, deeper in only the surface does (the
+     // box's side line cutting the front line, the rest out of the image)
+    Scene s = base();
+    addTape(s, 40, 63, 150, 63, 6, 6, kPink, true, false);
+    s.polys.push_back(tape(115, 10, 185, 120, 12, 12, prototype(kOrange)));
+    s.truth[0].x2 = 141.6;   // visible end: the orange tape's left edge
+    cases.push_back({"slanted line at end 2", s, EndState::kFree, EndState::kOccluded, false});
+  }
   {  // occluder across the middle: one segment bridged, both ends free
     Scene s = base();
     addTape(s, 30, 50, 180, 110, 6, 6, kPink, true, true);
