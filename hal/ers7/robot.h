@@ -141,6 +141,9 @@ constexpr double kKneeToBallRear = 67.65;
 constexpr double kBodyLength = 130.0;   // between the legs, x
 constexpr double kBodyWidth = 134.4;    // between the legs, y
 constexpr double kMassKg = 1.6;
+// Torque (N m) at which a joint servo stalls or its clutch slips: an
+// estimate (no published figure), taken for the head joints as for the legs.
+constexpr double kServoStallTorqueNm = 1.5;
 // Plan-view footprint, standing with the head up (Sony: 180 mm wide, 319 mm
 // long with the head): approach clearance and the pushing face (the chest).
 constexpr double kFootprintFront = 120.0;      // chest and front paws ahead of the body origin

@@ -50,8 +50,8 @@ std::string openJointBody(const std::string& name, const ers7::DHLink& link, con
   o << "<body name=\"" << name << "\" " << placement(a) << ">\n"
     << "<joint name=\"" << j.name << "\" type=\"hinge\" pos=\"" << vec(jpos, kM) << "\" axis=\""
     << vec(jaxis) << "\" range=\"" << num(j.min_rad) << " " << num(j.max_rad) << "\" limited=\"true\" damping=\""
-    << (legged ? num(LeggedParams::kJointDamping) : "0.05") << "\" armature=\""
-    << (legged ? num(LeggedParams::kJointArmature) : "0.002") << "\"/>\n";
+    << (legged ? num(LeggedParams::kJointDamping) : "0") << "\" armature=\""
+    << (legged ? num(LeggedParams::kJointArmature) : num(kKinematicArmature)) << "\"/>\n";
   if (legged) {
     const double len = std::max(jpos.norm() * kM, 0.02);
     const double i = std::max(legged_mass_kg * len * len / 12.0, 1e-6);
@@ -150,9 +150,12 @@ std::string makeMjcf(const WorldSpec& spec) {
   double stance[12];
   for (int i = 0; i < 12; ++i) stance[i] = kDefaultStanceRad[i];
   Stance st = stanceFor(stance);
-  x << "<body name=\"torso\" pos=\"0 0 " << num(st.height_mm * kM) << "\"" << (spec.legged ? "" : " mocap=\"true\"")
-    << ">\n";
+  x << "<body name=\"torso\" pos=\"0 0 " << num(st.height_mm * kM) << "\">\n";
   if (spec.legged) x << "<freejoint name=\"torso_free\"/>\n";
+  // Kinematic mode: a free joint whose position and velocity World sets
+  // every step (a mocap body would meet the box with zero velocity); its
+  // armature makes the body immovable by the box within a step.
+  else x << "<joint name=\"torso_kinematic\" type=\"free\" armature=\"" << num(kKinematicArmature) << "\"/>\n";
   // The sun follows the robot so its shadow map always covers the robot's
   // surroundings; its direction stays fixed in the world.
   Eigen::Vector3d dir(-std::cos(spec.light.sun_elevation_rad) * std::cos(spec.light.sun_azimuth_rad),

@@ -2,7 +2,8 @@
 // WorldSpec.  MuJoCo works in metres; everything else in hakobu in mm.
 //
 // Bodies and joints the simulator looks up by name:
-//   torso (mocap in kinematic mode, free joint "torso_free" in legged mode),
+//   torso (free joint "torso_kinematic" set every step in kinematic mode,
+//   free joint "torso_free" in legged mode),
 //   joints named as ers7::kJoints[j].name, camera "head_cam" (MuJoCo
 //   convention: looks along its -z, x image right, y image up),
 //   box with free joint "box_free", lights "sun".
@@ -18,6 +19,11 @@ namespace hakobu::sim {
 
 // Physics step (s): 4 steps per 8 ms motion frame.
 constexpr double kPhysicsStepS = 0.002;
+
+// Kinematic mode: the armature (kg, kg m^2) of every robot degree of
+// freedom, so large that a box's contact cannot change the robot's velocity
+// within a step: the robot moves the box as its commanded motion says.
+constexpr double kKinematicArmature = 1000.0;
 
 // Where the occluder (a mocap body "occluder") waits, below the floor (m).
 constexpr double kOccluderParkedZ = -3.0;

@@ -199,6 +199,8 @@ control::WalkVelocity Simulation::scripted(double t_s) const {
 
 void Simulation::motionFrame(std::uint64_t now_us) {
   auto w0 = std::chrono::steady_clock::now();
+  double from[ers7::kNumJoints];
+  std::memcpy(from, joints_, sizeof from);
   comm_.nextFrame(joints_);
   if (legged_) {
     leggedFrame(now_us);
@@ -207,11 +209,16 @@ void Simulation::motionFrame(std::uint64_t now_us) {
   const double dt = ers7::kMotionFramePeriodUs * 1e-6;
   control::WalkVelocity v = walk_->achieved(cmd, dt);
   const int steps = static_cast<int>(std::lround(dt / kPhysicsStepS));
+  // The joints reach the frame's angles linearly over its physics steps
+  // (a servo does not jump), so the contacts see their real velocities.
+  double q[ers7::kNumJoints];
   for (int i = 0; i < steps; ++i) {
     control::Pose2D p{pose_.x_mm, pose_.y_mm, pose_.theta_rad};
     p = control::integrateVelocity(p, v, kPhysicsStepS);
     pose_ = {p.x, p.y, p.theta};
-    world_->placeRobot(pose_, joints_);
+    const double a = static_cast<double>(i + 1) / steps;
+    for (int j = 0; j < ers7::kNumJoints; ++j) q[j] = i + 1 == steps ? joints_[j] : from[j] + a * (joints_[j] - from[j]);
+    world_->placeRobot(pose_, q);
     world_->step();
   }
   }
