@@ -941,79 +941,84 @@ void Pilot::decidePush(std::uint64_t now) {
     resp = push_adapt_.apply(pilot::predictPush(box_, prim, fp_));
   }
   push_prim_ = prim;
-  strokeOrApproach(start_obj, alpha, prim, travel, now);
+  pushStroke(prim, travel, now);
 }
 
-bool Pilot::strokeOrApproach(const Vec2& start_obj, double alpha, const PushPrimitive& prim,
-                             double travel_mm, std::uint64_t now) {
-  const LineOfAction line = pilot::lineOfAction(box_, start_obj, alpha);
+void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, std::uint64_t now) {
+  const double alpha = pilot::faceAngle(prim.face);
+  // The stroke starts from the modelling range (at least the standoff):
+  // the models before and after it see the whole box (a long face's far
+  // end is out of view with the chest at it), and the head never scans
+  // with the chest at the box (it kicked the box in MuJoCo push trial 19).
+  const double standoff = std::max(tune_.standoff_mm, tune_.model_range_mm - pilot::faceDepth(box_, prim.face) - fp_.front_mm);
+  const Vec2 start = pilot::pushStart(box_, prim, fp_, standoff);
+  const LineOfAction line = pilot::lineOfAction(box_, start, alpha);
   const Pose r = robotPose();
   const Vec2 u(std::cos(line.heading), std::sin(line.heading));
   const double along = u.dot(Vec2(r.x - box_.pose.x, r.y - box_.pose.y));
   const double lateral = pilot::sideOfLine(line, Vec2(r.x, r.y));
   const double heading_err = angleDiff(line.heading, r.theta);
-  const double depth = support(box_, alpha);
-  // Placed for a stroke: behind the box on the line, roughly facing along
-  // it, no farther back than the modelling range allows.
-  const bool placed = along < -(depth + fp_.front_mm - 25.0) && along > -(tune_.model_range_mm + 250.0) &&
-                      std::fabs(lateral) < 90.0 && std::fabs(heading_err) < 0.35;
-  if (!pushing_ || !placed) {
-    if (pushing_) {   // lost the line (the box turned away): approach again
-      pushing_ = false;
-      if (++approaches_ > std::max<int>(req_.max_retries, 1)) {
-        finish(msg::PilotEvent::kFailure, msg::PilotEvent::kRetriesExhausted,
-               "lost the line of action too often", 0.0, 0.0, now);
-        return false;
-      }
-    }
-    const GotoParams gp = gotoParams(start_obj, alpha, tune_.push_start_mm, tune_.push_start_rad);
-    if (!approachStep(box_, gp, now)) return true;
+  const double at_face = pilot::faceDepth(box_, prim.face) + fp_.front_mm;
+  // Behind the face on its line, roughly: a short placing walk does the rest.
+  const bool corridor = along < -(at_face + 20.0) && along > -(at_face + standoff + 150.0) &&
+                        std::fabs(lateral) < 100.0 && std::fabs(heading_err) < 0.35;
+  if (!pushing_ || !corridor) {
+    pushing_ = false;
+    pose_aligns_ = 0;
+    const pilot::GotoParams gp = gotoParams(start, alpha, tune_.push_start_mm, tune_.push_start_rad);
+    if (!approachStep(box_, gp, now)) return;
     pushing_ = true;
   }
+  // Placed exactly (heading, line, standoff) by a walk of its own while the
+  // box still stands: its error is the landmark's to correct, not the
+  // stroke's.  Twice at most in a row; the stroke takes what is left.
+  bool ok = true;
+  Pose p(r.x, r.y, line.heading);
+  const double s = pilot::sidestepOntoLine(line, p, &ok);
+  p = p * Pose(0.0, s, 0.0);
+  const double gap = pilot::chestGap(box_, p, fp_);
+  if (gap < 0.0) {   // the line misses the box (it turned too far): approach again
+    pushing_ = false;
+    enterModel(now, now);
+    return;
+  }
+  const double closer = gap - standoff;
+  msg::Waypoint w[5];
+  std::uint32_t n = 0;
+  if (std::fabs(heading_err) > 0.02) w[n++] = turn(heading_err);
+  if (std::fabs(s) > 4.0) w[n++] = sidestep(s);
+  if ((std::fabs(heading_err) > 0.04 || std::fabs(s) > 10.0 || std::fabs(closer) > 40.0) && pose_aligns_ < 2) {
+    ++pose_aligns_;
+    if (std::fabs(closer) > 10.0) w[n++] = forward(closer);
+    phase_ = Phase::kApproach;
+    sendWalk(w, n, now);
+    return;
+  }
+  pose_aligns_ = 0;
   if (!have_start_) {   // the push begins here
     start_box_ = box_;
     start_box_.pose = world_from_odom_ * box_.pose;
     have_start_ = true;
   }
-  msg::Waypoint w[4];
-  std::uint32_t n = 0;
-  Pose p = r;
-  bool ok = true;
-  double gap = pilot::chestGap(box_, Pose(r.x, r.y, line.heading), fp_);
-  double s = pilot::sidestepOntoLine(line, Pose(r.x, r.y, line.heading), &ok);
-  if (gap >= 0.0 && gap < 20.0 && (std::fabs(heading_err) > 0.12 || std::fabs(s) > 25.0)) {
-    w[n++] = forward(-80.0);   // in contact and off the line: back off before correcting
-    p = p * Pose(-80.0, 0.0, 0.0);
-  }
-  const double dturn = angleDiff(line.heading, p.theta);
-  if (std::fabs(dturn) > 0.02) w[n++] = turn(dturn);
-  p = Pose(p.x, p.y, line.heading);
-  s = pilot::sidestepOntoLine(line, p, &ok);
-  if (std::fabs(s) > 4.0) w[n++] = sidestep(s);
-  p = p * Pose(0.0, s, 0.0);
-  gap = pilot::chestGap(box_, p, fp_);
-  if (gap < 0.0) {   // the line misses the box (it turned too far): approach again
-    pushing_ = false;
-    enterModel(now, now);
-    return true;
-  }
-  // Walk up to the face and push travel_mm beyond it, then model the box
-  // (decide() steps back to the modelling range first when the model taken
-  // with the chest at the box does not fit what the stroke can have done).
-  const double fwd = std::max(0.0, gap) + std::min(travel_mm, static_cast<double>(req_.max_walk_mm));
+  // To the face, through it by travel_mm, and back the same way.
+  const double fwd = gap + travel_mm;
   w[n++] = forward(fwd);
+  w[n++] = forward(-fwd);
   phase_ = Phase::kPush;
   stroke_.valid = true;
-  stroke_.retreated = false;
+  stroke_.retreated = true;   // the model after it is taken from the push start
   stroke_.prim = prim;
   stroke_.box_before = box_;
-  stroke_.gap_mm = std::max(0.0, gap);
+  stroke_.gap_mm = gap;
   stroke_.forward_mm = fwd;
-  stroke_.odo_start_mm = odom_.distance_mm;
-  stroke_.robot_start = robotPose();
+  // The odometry's heading drift is learnt per mm walked (pilot.cpp,
+  // correctedForOdometry); out and back along one line the walk's gain
+  // error cancels instead of adding, so the stroke's straight walk is not
+  // counted: only the placing turn and sidestep are.
+  stroke_.odo_start_mm = odom_.distance_mm + 2.0 * fwd;
+  stroke_.robot_start = r;
   ++strokes_;
   sendWalk(w, n, now);
-  return true;
 }
 
 }  // namespace hakobu::control

@@ -164,12 +164,14 @@ class Pilot {
   bool approachStep(const pilot::Box& box, const pilot::GotoParams& gp, std::uint64_t now);
   // The box GotoTarget plans around: box_, given a depth when it has none.
   pilot::Box gotoBox() const;
-  // One push stroke along prim for travel_mm after contact; false when the
-  // robot is not placed for it (the caller approaches first).
-  // false when the request ended.
-  bool strokeOrApproach(const pilot::Vec2& start_object, double push_angle_object,
-                        const pilot::PushPrimitive& prim, double travel_mm, std::uint64_t now);
   void observeStroke();
+  // PushTarget and PushToPose: one stroke along prim, travel_mm beyond
+  // contact, as a straight walk out to the face and back the same way to
+  // where it began (the walk's gain error, which turns the robot, largely
+  // cancels over the way back), from a push start at the modelling range;
+  // or, when the robot is not there, the walk that places it (the box
+  // still stands, so it corrects that walk's error).
+  void pushStroke(const pilot::PushPrimitive& prim, double travel_mm, std::uint64_t now);
   bool tooCloseToJudge() const;
   // A present model whose orientation is still unresolved, its centre
   // within the modelling range (+50 mm) of the robot.
@@ -260,6 +262,14 @@ class Pilot {
   pilot::PushAdaptation push_adapt_;        // PushTarget
   pilot::PushAdaptation adapt_[4][5];       // PushToPose: per face and offset class
   int pose_prim_face_ = -1, pose_prim_off_ = -1;
+  // PushToPose's own state (pilot_pushto.cpp), reset when a new request's
+  // first decision sees pose_request_us_ != start_us_.
+  std::uint64_t pose_request_us_ = ~std::uint64_t{0};
+  int pose_aligns_ = 0;              // alignment walks in a row before a stroke
+  double pose_var_mm2_ = 0.0;        // the belief's variance from the strokes so far (mm^2)
+  double pose_var_rad2_ = 0.0;       // (rad^2)
+  bool pose_anchor_complete_ = false;   // the world anchor came from a model missing no points
+  double pose_start_path_mm_ = 0.0;     // odometry path length at the first decision (mm)
 
   msg::WaypointQueue out_queue_{};
   bool out_queue_ready_ = false;
@@ -292,6 +302,15 @@ double pushStrokeAim(double remaining_mm, double stop_short_mm);
 pilot::Pose correctedForOdometry(const pilot::Pose& robot_before, const pilot::Pose& robot_now, double walked_mm,
                                  const pilot::Pose& seen, double odo_scale, double turn_scale,
                                  double drift_rad_per_mm);
+
+// PushToPose claims success when its belief of the box is within these of
+// the goal, given the variance the strokes so far added to that belief
+// (mm^2, rad^2): two standard deviations inside the criterion, bounded.
+struct PoseClaimBand {
+  double mm = 0.0;    // (mm)
+  double rad = 0.0;   // (rad)
+};
+PoseClaimBand poseClaimBand(double var_mm2, double var_rad2);
 
 const char* pilotReasonName(std::uint8_t reason);   // "NONE", "TARGET_LOST", ...
 

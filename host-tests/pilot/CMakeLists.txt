@@ -1,4 +1,4 @@
-hakobu_portable_test(test_pilot SOURCES test_pilot_geometry.cpp test_pilot_machine.cpp
+hakobu_portable_test(test_pilot SOURCES test_pilot_geometry.cpp test_pilot_machine.cpp test_pilot_pushto.cpp
                      DEPS hakobu_control hakobu_msg)
 if(TARGET hakobu_cognition_object)
   hakobu_portable_test(test_pilot_cognition SOURCES test_pilot_cognition.cpp

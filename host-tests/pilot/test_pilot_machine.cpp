@@ -50,6 +50,12 @@ struct ExactWorld {
   int odd_views = 0;
   Vec2 odd_shift{0.0, 0.0};
   int touches = 0;            // waypoints that ended with the footprint on the box
+  // Push strokes (queues that moved the box): the chest's gap to the box
+  // when each ended (the least), and the box centre's distance from the
+  // robot when the first began.
+  int push_queues = 0;
+  double min_gap_after_push = 1e9;
+  double first_push_from_mm = -1.0;
   std::uint64_t now = 0;
   std::uint32_t queue_id = 0;
   std::uint8_t queue_state = msg::WaypointStatus::kIdle;
@@ -68,6 +74,9 @@ struct ExactWorld {
       return;
     }
     const pilot::Footprint fp = pilot::defaultFootprint();
+    const Pose robot_before = robot;
+    const Box box_before_queue = box;
+    bool pushed_here = false;
     for (std::uint32_t i = 0; i < q.num_waypoints; ++i) {
       const msg::Waypoint& w = q.waypoints[i];
       Pose step(w.x_mm, w.y_mm, w.theta_rad);
@@ -79,6 +88,7 @@ struct ExactWorld {
         if (gap >= 0.0 && w.x_mm > gap) {
           const double push = w.x_mm - gap;
           pushed = true;
+          pushed_here = true;
           if (stuck) step = Pose(gap, 0.0, 0.0);
           else box.pose = Pose(box.pose.x + push * std::cos(robot.theta), box.pose.y + push * std::sin(robot.theta),
                                box.pose.theta);
@@ -88,6 +98,11 @@ struct ExactWorld {
       distance += std::hypot(step.x, step.y);
       robot = robot * step;
       if (pilot::footprintTouches(box, robot, fp)) ++touches;
+    }
+    if (pushed_here) {
+      if (push_queues++ == 0) first_push_from_mm = std::hypot(box_before_queue.pose.x - robot_before.x,
+                                                              box_before_queue.pose.y - robot_before.y);
+      min_gap_after_push = std::min(min_gap_after_push, pilot::chestGap(box, robot, fp));
     }
     queue_state = msg::WaypointStatus::kRunning;
     busy_until = now + 500000;
@@ -343,6 +358,27 @@ TEST(PilotMachine, PushTargetPushesTheRequestedDistanceAndStops) {
   const Vec2 d = start.pose.inverseTransform(Vec2(w.box.pose.x, w.box.pose.y));
   EXPECT_GT(d.x(), 380.0);
   EXPECT_LT(std::fabs(d.y()), 10.0);
+}
+
+TEST(PilotMachine, PushStrokesRunOutAndBackFromTheModellingRange) {
+  // MuJoCo push trial 19 (seed 1): the first stroke began from a model taken
+  // at the push start, the chest 60 mm from a long face, which missed the
+  // far end (the belief's start 38 mm / 3.4 deg off), and after the stroke
+  // the head, moving to look, kicked the box it touched.  Every stroke now
+  // begins at the modelling range and walks back there, along its own line,
+  // before the head moves.
+  ExactWorld w = frontOfBox();
+  Pilot p;
+  const PilotTuning tune;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 12);
+  r.push_distance_mm = 400.0f;
+  ASSERT_EQ(w.run(p, 400.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  ASSERT_GE(w.push_queues, 2);
+  EXPECT_GE(w.first_push_from_mm, tune.model_range_mm - 45.0);
+  // Back off the face after every stroke: the chest never stays at it.
+  EXPECT_GE(w.min_gap_after_push, tune.standoff_mm);
+  EXPECT_GE(std::hypot(w.box.pose.x - w.robot.x, w.box.pose.y - w.robot.y), tune.model_range_mm - 45.0);
 }
 
 TEST(PilotMachine, PushFromEverySide) {

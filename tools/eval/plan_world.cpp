@@ -114,7 +114,7 @@ void PlanWorld::moveBody(const Pose& c) {
   const double sq = std::sqrt(d);
   const Pose truth((c.x * (1.0 + cfg_.odo_scale_error)) + cfg_.odo_noise_mm_per_sqrt_mm * sq * n01(rng_),
                    (c.y * (1.0 + cfg_.odo_scale_error)) + cfg_.odo_noise_mm_per_sqrt_mm * sq * n01(rng_),
-                   c.theta * (1.0 + cfg_.odo_turn_error) + cfg_.odo_drift_rad_per_mm * d +
+                   c.theta * (1.0 + cfg_.odo_turn_error) + cfg_.odo_drift_rad_per_mm * c.x +
                        cfg_.odo_noise_rad_per_sqrt_mm * (sq + 3.0 * std::sqrt(std::fabs(c.theta))) * n01(rng_));
   const Pose before = robot_;
   robot_ = robot_ * truth;

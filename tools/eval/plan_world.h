@@ -37,7 +37,10 @@ struct WorldConfig {
   // Locomotion error (per trial biases and per-mm noise).
   double odo_scale_error = 0.0;     // true/commanded translation - 1
   double odo_turn_error = 0.0;      // true/commanded rotation - 1
-  double odo_drift_rad_per_mm = 0.0;  // true heading drift while translating
+  // True heading drift per mm walked forward, signed: walking back turns it
+  // back, as the simulator's walk error (a gain on the commanded speeds,
+  // tools/sim/walk_model.h) does.
+  double odo_drift_rad_per_mm = 0.0;
   double odo_noise_mm_per_sqrt_mm = 0.3;
   double odo_noise_rad_per_sqrt_mm = 0.0006;
   // Observation noise.
