@@ -194,6 +194,8 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   odo_scale_ = turn_scale_ = 1.0;
   line_shift_mm_ = 0.0;
   last_turn_ratio_ = 1.0;
+  pose_aligns_ = 0;
+  complete_waits_ = 0;
   stroke_count_for_shift_ = 0;
   pushing_ = false;
   stroke_ = Stroke{};
@@ -555,6 +557,15 @@ void Pilot::decide(std::uint64_t now) {
   // smoothed correction world_from_odom (world = the odometry frame when the
   // request began) so that push progress and PushToPose goals are measured
   // against the world, not the drifting odometry.
+  // A stroke's end is measured from a complete model (as its start was):
+  // the box's world pose carries whatever error this one has.
+  if (stroke_.valid && model_.missing != 0 && complete_waits_ < 2) {
+    ++complete_waits_;
+    --cycles_;
+    modelAgain(now);
+    return;
+  }
+  if (stroke_.valid) complete_waits_ = 0;
   if (!have_anchor_) {
     world_from_odom_ = Pose();
     box_world_ = box_.pose;
@@ -803,6 +814,15 @@ bool Pilot::tooCloseToJudge() const {
   return std::hypot(box_.pose.x - r.x, box_.pose.y - r.y) < tune_.model_range_mm - 90.0;
 }
 
+void Pilot::modelAgain(std::uint64_t now) {
+  enterModel(now, now + tune_.settle_us);
+  if (tune_.look_around_us > 0) {   // view planning looks for the missing points first
+    lend_head_ = true;
+    lend_until_us_ = now + tune_.look_around_us;
+    out_head_ready_ = false;
+  }
+}
+
 void Pilot::stepBack(double mm, std::uint64_t now) {
   const msg::Waypoint w = forward(-mm);
   sendWalk(&w, 1, now);
@@ -995,6 +1015,24 @@ void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, std::uint64_
     return;
   }
   pose_aligns_ = 0;
+  // The stroke is measured from this model: one still missing points (a
+  // far end cut, the box half out of view) places the box tens of mm off
+  // (MuJoCo push trial 44, seed 1: the first stroke from a 421 x 94 mm
+  // model of a 274 x 100 mm box).  Look again first, from the modelling
+  // range; then from farther back, where a long face fits the view (trial
+  // 14: a 299 mm face 370 mm away stayed cut at both ends).
+  if (model_.missing != 0 && complete_waits_ < 3) {
+    ++complete_waits_;
+    const double dist = std::hypot(box_.pose.x - r.x, box_.pose.y - r.y);
+    if (dist < tune_.model_range_mm - 40.0)
+      stepBack(clampd(tune_.model_range_mm - dist, 40.0, tune_.max_retreat_mm), now);
+    else if (complete_waits_ == 2)
+      stepBack(std::min(100.0, tune_.max_retreat_mm), now);
+    else
+      modelAgain(now);
+    return;
+  }
+  complete_waits_ = 0;
   if (!have_start_) {   // the push begins here
     start_box_ = box_;
     start_box_.pose = world_from_odom_ * box_.pose;

@@ -183,6 +183,8 @@ class Pilot {
   bool confirmed(std::uint64_t now);
   bool closeModelSuspect() const;   // after a stroke: the model up close does not fit
   void stepBack(double mm, std::uint64_t now);
+  // Model again from here, view planning first looking for missing points.
+  void modelAgain(std::uint64_t now);
   double rotationOffset(const pilot::PushPrimitive& base, double travel_mm, double want_rad) const;
 
   pilot::GotoParams gotoParams(const pilot::Vec2& goal_object, double goal_theta_object,
@@ -265,7 +267,8 @@ class Pilot {
   // PushToPose's own state (pilot_pushto.cpp), reset when a new request's
   // first decision sees pose_request_us_ != start_us_.
   std::uint64_t pose_request_us_ = ~std::uint64_t{0};
-  int pose_aligns_ = 0;              // alignment walks in a row before a stroke
+  int pose_aligns_ = 0;              // placing walks in a row before a stroke
+  int complete_waits_ = 0;           // looks again for a model missing points, around a stroke
   double pose_var_mm2_ = 0.0;        // the belief's variance from the strokes so far (mm^2)
   double pose_var_rad2_ = 0.0;       // (rad^2)
   bool pose_anchor_complete_ = false;   // the world anchor came from a model missing no points
