@@ -48,6 +48,16 @@ struct ExactWorld {
   // MuJoCo views from close beside a box jump along it.
   double odd_near_mm = -1.0;
   int odd_views = 0;
+  // Views with the box centre nearer than cut_near_mm miss points and
+  // place it cut_shift off (object frame), as a long face's ends out of
+  // view do, from behind the box (its -x side, where a push along +x
+  // starts), until the robot has once seen it from cut_clear_mm or farther
+  // after that (the merged model then keeps the real ends).
+  double cut_near_mm = -1.0, cut_clear_mm = -1.0;
+  Vec2 cut_shift{0.0, 0.0};
+  bool cut_seen_near = false, cut_cleared = false;
+  bool cut_at_first_push = false;   // the model was cut when the first push queue came
+  bool cutNow() const { return cut_near_mm > 0.0 && cut_seen_near && !cut_cleared; }
   Vec2 odd_shift{0.0, 0.0};
   int touches = 0;            // waypoints that ended with the footprint on the box
   // Push strokes (queues that moved the box): the chest's gap to the box
@@ -100,6 +110,7 @@ struct ExactWorld {
       if (pilot::footprintTouches(box, robot, fp)) ++touches;
     }
     if (pushed_here) {
+      if (push_queues == 0) cut_at_first_push = cutNow();
       if (push_queues++ == 0) first_push_from_mm = std::hypot(box_before_queue.pose.x - robot_before.x,
                                                               box_before_queue.pose.y - robot_before.y);
       min_gap_after_push = std::min(min_gap_after_push, pilot::chestGap(box, robot, fp));
@@ -160,8 +171,20 @@ struct ExactWorld {
           m.width_mm = static_cast<float>(0.5 * b.size_x_mm);
           m.x_mm += 60.0f;
         }
+        if (cut_near_mm > 0.0) {
+          const double d = std::hypot(box.pose.x - robot.x, box.pose.y - robot.y);
+          const bool behind = box.pose.inverseTransform(Vec2(robot.x, robot.y)).x() < 0.0;
+          if (d < cut_near_mm && behind) cut_seen_near = true;
+          if (cut_seen_near && d >= cut_clear_mm) cut_cleared = true;
+        }
         m.height_mm = 100.0f;
         m.missing = missing;
+        if (cutNow()) {
+          const Vec2 c = b.pose.transform(cut_shift);
+          m.x_mm = static_cast<float>(c.x());
+          m.y_mm = static_cast<float>(c.y());
+          m.missing = 0x0f;
+        }
         m.view_status = view_status;
         // Once resolved the merged model stays so.
         if (unresolved_within_mm > 0.0 && std::hypot(box.pose.x - robot.x, box.pose.y - robot.y) >= unresolved_within_mm)
@@ -379,6 +402,26 @@ TEST(PilotMachine, PushStrokesRunOutAndBackFromTheModellingRange) {
   // Back off the face after every stroke: the chest never stays at it.
   EXPECT_GE(w.min_gap_after_push, tune.standoff_mm);
   EXPECT_GE(std::hypot(w.box.pose.x - w.robot.x, w.box.pose.y - w.robot.y), tune.model_range_mm - 45.0);
+}
+
+TEST(PilotMachine, PushStrokesStartFromACompleteModel) {
+  // MuJoCo push trial 14 (seed 1): from 370 mm a 299 mm face stayed cut at
+  // both ends, and the stroke taken from that model put the belief 50 mm
+  // off.  The Pilot looks again, then from farther back, before a stroke.
+  ExactWorld w = frontOfBox();
+  w.cut_near_mm = 380.0;
+  w.cut_clear_mm = 440.0;
+  w.cut_shift = Vec2(-40.0, 0.0);
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 13);
+  r.push_distance_mm = 300.0f;
+  const Box start = w.box;
+  ASSERT_EQ(w.run(p, 400.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_TRUE(w.cut_cleared);
+  EXPECT_FALSE(w.cut_at_first_push);
+  const Vec2 d = start.pose.inverseTransform(Vec2(w.box.pose.x, w.box.pose.y));
+  EXPECT_NEAR(d.x(), 300.0, 15.0) << w.events[0].text;
 }
 
 TEST(PilotMachine, PushFromEverySide) {
