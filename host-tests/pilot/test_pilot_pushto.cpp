@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "control/pilot.h"
+#include "host-tests/pilot/exact_feed.h"
 #include "control/pilot_push_model.h"
 
 namespace hakobu::control {
@@ -100,17 +101,7 @@ struct PushWorld {
     while (now < end) {
       now += 32000;
       if (queue_state == msg::WaypointStatus::kRunning && now >= busy_until) queue_state = msg::WaypointStatus::kDone;
-      msg::Odometry o{};
-      o.timestamp_us = now;
-      o.x_mm = static_cast<float>(robot.x);
-      o.y_mm = static_cast<float>(robot.y);
-      o.theta_rad = static_cast<float>(robot.theta);
-      o.distance_mm = static_cast<float>(distance);
-      p.onOdometry(o);
-      msg::WaypointStatus s{};
-      s.queue_id = queue_id;
-      s.state = queue_state;
-      p.onWaypointStatus(s);
+      testing::feedOdometryAndStatus(p, now, robot, distance, queue_id, queue_state);
       if (now % 256000 == 0) {
         msg::TargetModel m{};
         m.views = ++views;
