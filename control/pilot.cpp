@@ -173,7 +173,7 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   if (req_.max_walk_mm == 0.0f) req_.max_walk_mm = kDefaultMaxWalkMm;
   active_ = true;
   start_us_ = now_us;
-  cycles_ = reacquire_attempts_ = strokes_ = stuck_ = approaches_ = retreats_ = 0;
+  cycles_ = reacquire_attempts_ = strokes_ = stuck_ = retreats_ = 0;
   have_start_ = false;
   have_anchor_ = false;
   contact_travel_mm_ = 0.0;
@@ -552,11 +552,6 @@ void Pilot::decide(std::uint64_t now) {
   box_.size_x_mm = model_.width_mm;
   box_.size_y_mm = model_.length_mm;
   have_box_ = true;
-  // The box as a landmark: while we have not pushed it, it stands still, so
-  // its apparent motion in the odometry frame is odometry drift.  Keep a
-  // smoothed correction world_from_odom (world = the odometry frame when the
-  // request began) so that push progress and PushToPose goals are measured
-  // against the world, not the drifting odometry.
   // A stroke's end is measured from a complete model (as its start was):
   // the box's world pose carries whatever error this one has.
   if (stroke_.valid && model_.missing != 0 && complete_waits_ < 2) {
@@ -566,6 +561,11 @@ void Pilot::decide(std::uint64_t now) {
     return;
   }
   if (stroke_.valid) complete_waits_ = 0;
+  // The box as a landmark: while we have not pushed it, it stands still, so
+  // its apparent motion in the odometry frame is odometry drift.  Keep a
+  // smoothed correction world_from_odom (world = the odometry frame when the
+  // request began) so that push progress and PushToPose goals are measured
+  // against the world, not the drifting odometry.
   if (!have_anchor_) {
     world_from_odom_ = Pose();
     box_world_ = box_.pose;
@@ -970,7 +970,8 @@ void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, std::uint64_
   // the models before and after it see the whole box (a long face's far
   // end is out of view with the chest at it), and the head never scans
   // with the chest at the box (it kicked the box in MuJoCo push trial 19).
-  const double standoff = std::max(tune_.standoff_mm, tune_.model_range_mm - pilot::faceDepth(box_, prim.face) - fp_.front_mm);
+  const double at_face = pilot::faceDepth(box_, prim.face) + fp_.front_mm;   // centre to the robot at contact
+  const double standoff = std::max(tune_.standoff_mm, tune_.model_range_mm - at_face);
   const Vec2 start = pilot::pushStart(box_, prim, fp_, standoff);
   const LineOfAction line = pilot::lineOfAction(box_, start, alpha);
   const Pose r = robotPose();
@@ -978,7 +979,6 @@ void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, std::uint64_
   const double along = u.dot(Vec2(r.x - box_.pose.x, r.y - box_.pose.y));
   const double lateral = pilot::sideOfLine(line, Vec2(r.x, r.y));
   const double heading_err = angleDiff(line.heading, r.theta);
-  const double at_face = pilot::faceDepth(box_, prim.face) + fp_.front_mm;
   // Behind the face on its line, roughly: a short placing walk does the rest.
   const bool corridor = along < -(at_face + 20.0) && along > -(at_face + standoff + 150.0) &&
                         std::fabs(lateral) < 100.0 && std::fabs(heading_err) < 0.35;

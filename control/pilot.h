@@ -210,7 +210,7 @@ class Pilot {
   std::uint64_t start_us_ = 0, state_since_us_ = 0, views_after_us_ = 0, walk_deadline_us_ = 0;
   std::uint64_t last_now_us_ = 0;
   std::uint32_t next_queue_id_ = 1, walking_queue_id_ = 0;
-  int cycles_ = 0, reacquire_attempts_ = 0, strokes_ = 0, stuck_ = 0, approaches_ = 0;
+  int cycles_ = 0, reacquire_attempts_ = 0, strokes_ = 0, stuck_ = 0;
   int reacquire_step_ = 0;
   int retreats_ = 0;
   bool verify_armed_ = false;      // the last decision said "met"; this one must confirm it
