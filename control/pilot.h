@@ -139,6 +139,7 @@ class Pilot {
   // The box at the first push stroke (corrected world) and now (odometry frame).
   const pilot::Box& startBox() const { return start_box_; }
   const pilot::Box& box() const { return box_; }
+  bool haveBox() const { return have_anchor_; }   // box() and worldFromOdom() hold a belief
   // The Pilot's drift correction: its world (the odometry frame when the
   // request began, corrected by the box as a landmark) from the odometry frame.
   const pilot::Pose& worldFromOdom() const { return world_from_odom_; }

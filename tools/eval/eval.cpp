@@ -383,7 +383,7 @@ std::string serializeResult(const TrialResult& r) {
   putText(o, r.text);
   putText(o, r.fault);
   o << ' ' << (std::isnan(r.error_mm) ? -1.0 : r.error_mm) << ' ' << r.error_deg << ' ' << r.time_s << ' '
-    << r.wall_s << ' ' << r.cpu_s << ' ' << r.cycles << ' ' << r.approach_contacts << ' ' << r.odo_err_mm << ' ' << r.odo_err_deg;
+    << r.wall_s << ' ' << r.cpu_s << ' ' << r.cycles << ' ' << r.approach_contacts << ' ' << r.odo_err_mm << ' ' << r.odo_err_deg << ' ' << r.belief_err_mm << ' ' << r.belief_err_deg;
   putPose(o, r.goal);
   putBox(o, r.box_start);
   putBox(o, r.box_end);
@@ -407,7 +407,7 @@ bool parseResult(const std::string& line, TrialResult* r) {
   if (!(in >> r->index >> r->success >> r->clean >> r->hung >> r->pilot_success >> r->within >> r->claim_wrong))
     return false;
   if (!getText(in, &r->failure) || !getText(in, &r->text) || !getText(in, &r->fault)) return false;
-  if (!(in >> r->error_mm >> r->error_deg >> r->time_s >> r->wall_s >> r->cpu_s >> r->cycles >> r->approach_contacts >> r->odo_err_mm >> r->odo_err_deg)) return false;
+  if (!(in >> r->error_mm >> r->error_deg >> r->time_s >> r->wall_s >> r->cpu_s >> r->cycles >> r->approach_contacts >> r->odo_err_mm >> r->odo_err_deg >> r->belief_err_mm >> r->belief_err_deg)) return false;
   if (r->error_mm < 0) r->error_mm = std::nan("");
   if (!getPose(in, &r->goal) || !getBox(in, &r->box_start) || !getBox(in, &r->box_end)) return false;
   std::size_t n = 0;
@@ -565,7 +565,7 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
     }
   }
   s.wall_total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  std::vector<double> em, ed, ts, cy, ws, cs, om, od;
+  std::vector<double> em, ed, ts, cy, ws, cs, om, od, bm, bd;
   for (TrialResult& r : all) {
     if (r.success) ++s.successes;
     if (r.hung) ++s.hung;
@@ -585,6 +585,10 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
     if (r.odo_err_mm >= 0) {
       om.push_back(r.odo_err_mm);
       od.push_back(r.odo_err_deg);
+    }
+    if (r.belief_err_mm >= 0) {
+      bm.push_back(r.belief_err_mm);
+      bd.push_back(r.belief_err_deg);
     }
     s.cpu_total_s += r.cpu_s;
     if (!r.hung && r.claim_wrong) {
@@ -608,6 +612,12 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
   if (!om.empty()) {
     s.odo_err_mm_median = percentile(om, 0.5);
     s.odo_err_deg_median = percentile(od, 0.5);
+  }
+  if (!bm.empty()) {
+    s.belief_err_mm_median = percentile(bm, 0.5);
+    s.belief_err_deg_median = percentile(bd, 0.5);
+    s.belief_err_mm_p90 = percentile(bm, 0.9);
+    s.belief_err_deg_p90 = percentile(bd, 0.9);
   }
   return s;
 }
@@ -638,6 +648,12 @@ std::string resultsTable(const SuiteResult& r) {
   if (r.odo_err_mm_median >= 0) {
     std::snprintf(line, sizeof line, "odometry vs truth at the end: %.0f mm, %.1f deg (medians)\n", r.odo_err_mm_median,
                   r.odo_err_deg_median);
+    o << line;
+  }
+  if (r.belief_err_mm_median >= 0) {
+    std::snprintf(line, sizeof line,
+                  "Pilot's box belief vs truth at the end: %.0f mm, %.1f deg (medians); %.0f mm, %.1f deg (90th percentiles)\n",
+                  r.belief_err_mm_median, r.belief_err_deg_median, r.belief_err_mm_p90, r.belief_err_deg_p90);
     o << line;
   }
   std::snprintf(line, sizeof line,

@@ -76,6 +76,9 @@ struct TrialResult {
   int cycles = 0;
   int approach_contacts = 0;  // separate contacts while approaching
   double odo_err_mm = -1.0, odo_err_deg = -1.0;   // the robot's odometry against the truth at the end (<0: unknown)
+  // The Pilot's belief of the box (its drift-corrected world) against the
+  // true box at the end (<0: unknown); the heading modulo a half turn.
+  double belief_err_mm = -1.0, belief_err_deg = -1.0;
   Pose goal;                  // goto: robot goal; push/pushto: box goal (true world)
   Box box_start, box_end;
   std::vector<Sample> path;   // every 0.5 s (when recorded)
@@ -115,6 +118,9 @@ struct SuiteResult {
   double wall_median_s = 0.0, wall_total_s = 0.0;   // per trial; the whole suite
   double cpu_median_s = 0.0, cpu_total_s = 0.0;     // per trial; all trials
   double odo_err_mm_median = -1.0, odo_err_deg_median = -1.0;   // odometry vs truth at the end (<0: unknown)
+  // The Pilot's box belief vs the true box at the end, median and 90th percentile (<0: unknown).
+  double belief_err_mm_median = -1.0, belief_err_deg_median = -1.0;
+  double belief_err_mm_p90 = -1.0, belief_err_deg_p90 = -1.0;
   int jobs = 1;
   std::map<std::string, int> failures;
   std::vector<TrialResult> results;

@@ -295,14 +295,14 @@ bool writeReport(const SuiteResult& r, const SuiteOptions& o, const std::string&
   }
   md << "\n\n![trajectories](trajectories.png)\n\nRed: robot (orange while pushing), blue: box (grey: at the start), "
         "green: goal.\n\n![errors](errors.png)\n\n";
-  md << "| trial | fault | success | Pilot said | error mm | error deg | time s | CPU s | cycles | contacts | odometry off mm/deg | outcome |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| trial | fault | success | Pilot said | error mm | error deg | time s | CPU s | cycles | contacts | odometry off mm/deg | belief off mm/deg | outcome |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const TrialResult& t : r.results) {
     char row[400];
-    std::snprintf(row, sizeof row, "| %d | %s | %s | %s | %.1f | %.2f | %.1f | %.1f | %d | %d | %.0f / %.1f | %s |\n", t.index,
+    std::snprintf(row, sizeof row, "| %d | %s | %s | %s | %.1f | %.2f | %.1f | %.1f | %d | %d | %.0f / %.1f | %.0f / %.1f | %s |\n", t.index,
                   t.fault.empty() ? "-" : t.fault.c_str(), t.success ? "yes" : "no",
                   t.hung ? "-" : t.pilot_success ? "success" : "failure", t.error_mm, t.error_deg, t.time_s, t.cpu_s,
-                  t.cycles, t.approach_contacts, t.odo_err_mm, t.odo_err_deg, t.success ? t.text.c_str() : (t.failure + " " + t.text).c_str());
+                  t.cycles, t.approach_contacts, t.odo_err_mm, t.odo_err_deg, t.belief_err_mm, t.belief_err_deg, t.success ? t.text.c_str() : (t.failure + " " + t.text).c_str());
     md << row;
   }
   return static_cast<bool>(md);

@@ -206,16 +206,21 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
         const Pose rel = r.inverse() * b.pose;
         Pose seen = (w.robot.inverse() * bel).inverse() * Pose(m.x_mm, m.y_mm, m.orientation_rad);
         if (std::fabs(control::angleDiff(seen.theta, rel.theta)) > 1.5707963) seen.theta += 3.14159265358979;
+        // The latest single view (egocentric), likewise.
+        const vision::TargetEstimate& lv = stack.cognition.lastView();
+        Pose view(lv.centre.x, lv.centre.y, lv.heading_rad);
+        if (std::fabs(control::angleDiff(view.theta, rel.theta)) > 1.5707963) view.theta += 3.14159265358979;
         std::fprintf(o.trace,
                      "t %6.2f phase %d state %d cycles %3d | truth robot (%5.0f %5.0f %6.1f) box (%5.0f %5.0f %6.1f)"
                      " touch %d | odometry off %3.0f mm %5.1f deg | model %s views %u (%5.0f %5.0f %6.1f) %3.0fx%3.0f"
-                     " res %d missing %02x view %u | belief box (%5.0f %5.0f %6.1f) | seen off %3.0f mm %5.1f deg\n",
+                     " res %d missing %02x view %u | belief box (%5.0f %5.0f %6.1f) | seen off %3.0f mm %5.1f deg | view %s off %3.0f mm %5.1f deg\n",
                      t, last_phase, st, last_cycles, r.x, r.y, r.theta * 57.2958, b.pose.x, b.pose.y,
                      b.pose.theta * 57.2958, touch ? 1 : 0, std::hypot(bel.x - r.x, bel.y - r.y),
                      control::angleDiff(bel.theta, r.theta) * 57.2958, console.haveTarget() && m.present ? "yes" : "no ",
                      m.views, m.x_mm, m.y_mm, m.orientation_rad * 57.2958, m.length_mm, m.width_mm, m.resolved,
                      m.missing, m.view_status, bb.x, bb.y, bb.theta * 57.2958, std::hypot(seen.x - rel.x, seen.y - rel.y),
-                     control::angleDiff(seen.theta, rel.theta) * 57.2958);
+                     control::angleDiff(seen.theta, rel.theta) * 57.2958, lv.present ? "yes" : "no ",
+                     std::hypot(view.x - rel.x, view.y - rel.y), control::angleDiff(view.theta, rel.theta) * 57.2958);
       }
     }
     max_tilt = std::max(max_tilt, s.world().boxTilt());
@@ -242,6 +247,15 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
     const Pose bel = believed();
     res.odo_err_mm = std::hypot(bel.x - out.robot_end.x, bel.y - out.robot_end.y);
     res.odo_err_deg = std::fabs(control::angleDiff(bel.theta, out.robot_end.theta)) * 57.29577951308232;
+    if (pilot.haveBox()) {
+      const control::Pose2D& wo = pilot.worldFromOdom();
+      const control::Pose2D& pb = pilot.box().pose;
+      const Pose bb = w.robot * Pose(wo.x, wo.y, wo.theta) * Pose(pb.x, pb.y, pb.theta);
+      double dth = std::fabs(control::angleDiff(bb.theta, out.box_end.pose.theta));
+      if (dth > 1.5707963267948966) dth = 3.141592653589793 - dth;
+      res.belief_err_mm = std::hypot(bb.x - out.box_end.pose.x, bb.y - out.box_end.pose.y);
+      res.belief_err_deg = dth * 57.29577951308232;
+    }
   }
   res.time_s = s.timeS() - kRequestAtS;
   if (record_path) res.path.push_back({s.timeS(), out.robot_end, out.box_end.pose, 0});
