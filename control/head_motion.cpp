@@ -49,6 +49,8 @@ bool HeadMotion::command(const msg::HeadCommand& c) {
     }
   }
   scanning_ = c.mode == msg::HeadCommand::kScan;
+  scan_row_ = 0;
+  scan_top_ = want;
   target_ = want;
   speed_ = c.speed_rad_s;
   return true;
@@ -57,9 +59,23 @@ bool HeadMotion::command(const msg::HeadCommand& c) {
 void HeadMotion::step(double joints[ers7::kNumJoints]) {
   if (scanning_) {
     const double amp = std::fmin(p_.scan_pan_rad, ers7::kJoints[ers7::kHeadPan].max_rad);
-    if (current_.pan >= amp - 1e-9) scan_dir_ = -1;
-    if (current_.pan <= -amp + 1e-9) scan_dir_ = 1;
-    target_.pan = scan_dir_ * amp;
+    const double dir = current_.pan >= amp - 1e-9 ? -1 : (current_.pan <= -amp + 1e-9 ? 1 : scan_dir_);
+    if (dir != scan_dir_) {   // a sweep ended: the next row
+      scan_dir_ = dir;
+      scan_row_ = (scan_row_ + 1) % (HeadMotionParams::kScanRows + 1);
+      HeadAngles row = scan_top_;
+      if (scan_row_ > 0) {
+        row.tilt = p_.scan_rows[scan_row_ - 1][0];
+        row.nod = p_.scan_rows[scan_row_ - 1][1];
+      }
+      row = clampHead(row);
+      target_.tilt = row.tilt;
+      target_.nod = row.nod;
+    }
+    // Each row sweeps the whole pan: at a sweep's end the pan waits for
+    // the tilt and nod to reach the next row.
+    const bool in_row = current_.tilt == target_.tilt && current_.nod == target_.nod;
+    target_.pan = in_row ? scan_dir_ * amp : current_.pan;
   }
   const double dt = ers7::kMotionFramePeriodUs * 1e-6;
   auto limit = [&](ers7::Joint j) {

@@ -9,7 +9,10 @@
 // a look-at point no head pose can centre goes to the nearest reachable
 // pose (control/head_kinematics.h) and is counted in unreachable().  Each
 // joint moves at most min(command speed, its speed limit * speed_margin).
-// kScan sweeps the pan between +-scan_pan_rad at the command's tilt and nod.
+// kScan sweeps the pan between +-scan_pan_rad at the command's tilt and nod,
+// then one sweep in each of the lower rows (scan_rows: the near floor, where
+// a horizontal row misses a low box: one 58 mm high 230 mm ahead lies below
+// the view of a head at tilt 0), then the command's row again.
 // The angles commanded here are what the effector receives; vision takes
 // the angles the joints actually reached from the sensor frames.
 #pragma once
@@ -25,6 +28,10 @@ namespace hakobu::control {
 struct HeadMotionParams {
   double look_at_tilt_rad = -0.35;   // preferred neck tilt when looking at a point
   double scan_pan_rad = 1.4;         // kScan: pan amplitude (rad)
+  // kScan's lower rows (tilt, nod; rad): their centres cross the floor about
+  // 350 and 200 mm ahead of the body (box-top height, standing).
+  static constexpr int kScanRows = 2;
+  double scan_rows[kScanRows][2] = {{-0.35, -0.10}, {-0.70, -0.26}};
   double speed_margin = 0.95;        // fraction of each joint's speed limit used
 };
 
@@ -50,6 +57,8 @@ class HeadMotion {
   double speed_ = 0;        // commanded speed limit (rad/s), 0: the joints' own
   bool scanning_ = false;
   double scan_dir_ = 1;
+  int scan_row_ = 0;            // 0: the command's row, i: scan_rows[i - 1]
+  HeadAngles scan_top_;         // the command's row
   std::uint32_t clipped_ = 0, unreachable_ = 0, rejected_ = 0;
 };
 

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "control/head_motion.h"
 
@@ -111,9 +114,43 @@ TEST(HeadMotion, ScanSweepsThePanBetweenItsLimits) {
   }
   EXPECT_NEAR(hi, HeadMotionParams{}.scan_pan_rad, 1e-9);
   EXPECT_NEAR(lo, -HeadMotionParams{}.scan_pan_rad, 1e-9);
-  EXPECT_NEAR(h.current().tilt, -0.3, 1e-6);
   h.hold();
   const double held = h.current().pan;
   for (int i = 0; i < 10; ++i) h.step(q);
   EXPECT_EQ(h.current().pan, held);
+}
+
+// A scan looks at the near floor too: after the command's row, one sweep in
+// each lower row, then the command's row again; each row sweeps the whole pan.
+TEST(HeadMotion, ScanSweepsEachRowInTurn) {
+  HeadMotion h;
+  msg::HeadCommand c = angles(-0.1, 0, 0.05, 0.0);
+  c.mode = msg::HeadCommand::kScan;
+  ASSERT_TRUE(h.command(c));
+  const HeadMotionParams p;
+  // The head (tilt, nod) as the pan crosses the middle of each sweep.
+  std::vector<std::pair<double, double>> rows;
+  double q[ers7::kNumJoints] = {};
+  double lo = 0, hi = 0;
+  for (int i = 0; i < 3000 && rows.size() < 4; ++i) {
+    const double before = h.current().pan;
+    h.step(q);
+    const double now = h.current().pan;
+    lo = std::min(lo, now);
+    hi = std::max(hi, now);
+    if (i > 0 && (before < 0) != (now < 0)) rows.emplace_back(h.current().tilt, h.current().nod);
+  }
+  ASSERT_EQ(rows.size(), 4u);
+  // From pan 0 the first sweep runs out to one end at the command's row;
+  // the sweeps crossing the middle after it are the lower rows in order,
+  // then the command's row, then the first lower row again.
+  EXPECT_NEAR(rows[0].first, p.scan_rows[0][0], 1e-6);
+  EXPECT_NEAR(rows[0].second, p.scan_rows[0][1], 1e-6);
+  EXPECT_NEAR(rows[1].first, p.scan_rows[1][0], 1e-6);
+  EXPECT_NEAR(rows[1].second, p.scan_rows[1][1], 1e-6);
+  EXPECT_NEAR(rows[2].first, -0.1, 1e-6);
+  EXPECT_NEAR(rows[2].second, 0.05, 1e-6);
+  EXPECT_NEAR(rows[3].first, p.scan_rows[0][0], 1e-6);
+  EXPECT_NEAR(hi, p.scan_pan_rad, 1e-9);
+  EXPECT_NEAR(lo, -p.scan_pan_rad, 1e-9);
 }
