@@ -196,6 +196,7 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   last_turn_ratio_ = 1.0;
   pose_aligns_ = 0;
   complete_waits_ = 0;
+  suspect_waits_ = 0;
   stroke_count_for_shift_ = 0;
   pushing_ = false;
   stroke_ = Stroke{};
@@ -548,6 +549,23 @@ void Pilot::decide(std::uint64_t now) {
     stepBack(clampd(back, 60.0, tune_.max_retreat_mm), now);
     return;
   }
+  // From the range too: a model a quarter turn off with its sides swapped
+  // (cognition built it from one line seen edge-on; MuJoCo push trials 26,
+  // 31 and 35, seed 1, believed such a model as a 90 degree turn) is looked
+  // at again, twice at most, before the stroke is measured from it.
+  // A model whose size does not fit the box's is looked at from 100 mm
+  // farther back, twice more (trial 26: a 120 x 30 mm model of a 161 x
+  // 111 mm box held for 15 s at the range).
+  if (stroke_.valid && stroke_.retreated && have_odom_ && suspect_waits_ < 4 && strokeModelSuspect() &&
+      (suspect_waits_ < 2 || sizeSuspect())) {
+    ++suspect_waits_;
+    --cycles_;
+    box_ = stroke_.box_before;
+    if (suspect_waits_ <= 2) modelAgain(now);
+    else stepBack(std::min(100.0, tune_.max_retreat_mm), now);
+    return;
+  }
+  if (stroke_.valid) suspect_waits_ = 0;
   // TargetModel: length along the box's own y (the length-wise lines), width along its x.
   box_.size_x_mm = model_.width_mm;
   box_.size_y_mm = model_.length_mm;
@@ -785,11 +803,21 @@ bool Pilot::closeModelSuspect() const {
   const Pose r = robotPose();
   const double travel = std::max(0.0, stroke_.forward_mm - stroke_.gap_mm);
   if (travel < 5.0 && std::hypot(box_.pose.x - r.x, box_.pose.y - r.y) >= tune_.model_range_mm - 90.0) return false;
+  return strokeModelSuspect();
+}
+
+bool Pilot::sizeSuspect() const {
+  // Models up close, or built from one line seen edge-on, lose a line and
+  // shrink or grow; the box does not.
   const Box& b0 = stroke_.box_before;
-  // The size: models up close lose a line and shrink or grow.
-  if (std::fabs(model_.width_mm - b0.size_x_mm) > 0.15 * b0.size_x_mm + 10.0 ||
-      std::fabs(model_.length_mm - b0.size_y_mm) > 0.15 * b0.size_y_mm + 10.0)
-    return true;
+  return std::fabs(model_.width_mm - b0.size_x_mm) > 0.15 * b0.size_x_mm + 10.0 ||
+         std::fabs(model_.length_mm - b0.size_y_mm) > 0.15 * b0.size_y_mm + 10.0;
+}
+
+bool Pilot::strokeModelSuspect() const {
+  const double travel = std::max(0.0, stroke_.forward_mm - stroke_.gap_mm);
+  const Box& b0 = stroke_.box_before;
+  if (sizeSuspect()) return true;
   // The motion: at most the pusher's travel (plus the model's noise), and
   // a turn the pushing model allows.
   const Pose rel = b0.pose.inverse() * box_.pose;

@@ -183,6 +183,10 @@ class Pilot {
   // chest at the box) and returns false.
   bool confirmed(std::uint64_t now);
   bool closeModelSuspect() const;   // after a stroke: the model up close does not fit
+  // After a stroke: the model's size differs from the box's before it, or it
+  // moved or turned more than the stroke can have moved it.
+  bool strokeModelSuspect() const;
+  bool sizeSuspect() const;   // the model's size does not fit the box's before the stroke
   void stepBack(double mm, std::uint64_t now);
   // Model again from here, view planning first looking for missing points.
   void modelAgain(std::uint64_t now);
@@ -270,6 +274,7 @@ class Pilot {
   std::uint64_t pose_request_us_ = ~std::uint64_t{0};
   int pose_aligns_ = 0;              // placing walks in a row before a stroke
   int complete_waits_ = 0;           // looks again for a model missing points, around a stroke
+  int suspect_waits_ = 0;            // looks again at a stroke's end for a model that does not fit
   double pose_var_mm2_ = 0.0;        // the belief's variance from the strokes so far (mm^2)
   double pose_var_rad2_ = 0.0;       // (rad^2)
   bool pose_anchor_complete_ = false;   // the world anchor came from a model missing no points
