@@ -17,6 +17,7 @@ struct Line {
   End a, b;
   Vec2 dir;
   float len = 0;
+  float width = 0;   // the best segment's projected width (0: unknown)
   Vec2 mid() const { return 0.5f * (a.p + b.p); }
 };
 
@@ -113,6 +114,7 @@ bool fuse(const PlaneLine* segs, int n, const InferParams& prm, Line* out) {
   out->b = hi;
   out->dir = d;
   out->len = thi - tlo;
+  out->width = s.width_mm;
   return true;
 }
 
@@ -164,6 +166,14 @@ bool inferTarget(const PlaneView& view, const TargetSpec& spec, const InferParam
   Line& B = line[static_cast<int>(LineRole::kBack)];
   Line& S = line[static_cast<int>(LineRole::kSide)];
 
+  // Step 1b: a stub about as long as the tape is wide, and as wide on the
+  // plane as it is long, has no direction of its own.
+  for (Line* L : {&F, &B}) {
+    if (L->seen && L->len <= prm.min_line_widths * spec.tape_width_mm && L->width >= 0.8f * L->len) {
+      e.dropped |= static_cast<std::uint8_t>(1u << (L == &F ? 0 : 1));
+      L->seen = false;
+    }
+  }
   // Step 2: drop a much shorter, or skewed, line as noise.
   if (F.seen && B.seen) {
     Line& shorter = F.len < B.len ? F : B;

@@ -36,6 +36,12 @@ struct InferParams {
   float min_separation_mm = 15;       // lines closer than this do not decide step 5
   float min_crossing_rad = 0.8f;      // the side line must cross a line at least this steeply
   float min_line_mm = 10;             // shorter segments are ignored
+  // A front or back line no longer than this many tape widths on the plane,
+  // and at least 0.8 times as wide there (PlaneLine::width_mm) as it is
+  // long, is not a line: seen end-on at a grazing angle the tape is a stub
+  // whose long axis is its width (MuJoCo push trial 31, seed 1: 21 mm stubs
+  // of a 118 mm high box 520 mm away made a model a quarter turn off).
+  float min_line_widths = 1.6f;
   float max_sigma_mm = 60;            // a segment whose ends are both vaguer than this (1 sigma) is ignored
   float cut_margin_mm = 8;            // an end within half a tape width and this of the intersection was cut by the side line
 };

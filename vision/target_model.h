@@ -37,6 +37,7 @@ struct PlaneLine {
   bool valid_b = false;
   float sigma_a_mm = 5;   // 1-sigma position uncertainty of each end (mm)
   float sigma_b_mm = 5;
+  float width_mm = 0;     // the segment's width in the image, projected across it at its middle (mm; 0: unknown)
 };
 
 // What one camera frame showed of the box top, sorted by role.

@@ -75,6 +75,14 @@ int CameraProjector::projectLines(const msg::LineSet& l, const RoleTable& roles,
     line.valid_b = (s.flags & msg::LineSegment::kValid2) && !p.clipped_b;
     line.sigma_a_mm = sigmaAt(p.t_a);
     line.sigma_b_mm = sigmaAt(p.t_b);
+    if (s.width_q8 > 0 && (ub - ua).norm() > 0.0) {
+      const Eigen::Vector2d mid = 0.5 * (ua + ub), d = (ub - ua).normalized();
+      const Eigen::Vector2d across = 0.5 * (s.width_q8 / 256.0) * Eigen::Vector2d(-d.y(), d.x());
+      const PlanePoint w1 = camera_.projectToPlane(ego_from_cam, mid - across, top_mm);
+      const PlanePoint w2 = camera_.projectToPlane(ego_from_cam, mid + across, top_mm);
+      if (w1.status == ProjectStatus::kOk && w2.status == ProjectStatus::kOk)
+        line.width_mm = static_cast<float>((w2.point - w1.point).head<2>().norm());
+    }
     if (out->add(role, line)) ++added;
   }
   return added;

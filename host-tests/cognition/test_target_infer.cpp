@@ -195,6 +195,34 @@ TEST(Inference, DropsAMuchShorterLine) {
   EXPECT_EQ(e.orientation, OrientationState::kResolved);
 }
 
+TEST(Inference, DropsTapeSeenEndOnAsAStub) {
+  // MuJoCo push trial 31 (seed 1): a 118 mm high box 520 mm away seen from
+  // its end at a grazing angle.  Its front and back lines, running away from
+  // the camera, were 11 px stubs whose long axis is the tape's width: on the
+  // plane 21 mm long across the box and some 60 mm wide along it.  Taken for
+  // lines they made a model a quarter turn off; they are dropped.
+  const TargetSpec spec = test::defaultSpec();
+  auto stub = [](float x, float y, float width_mm) {
+    PlaneLine l;
+    l.a = {x, y - 10.5f};
+    l.b = {x, y + 10.5f};
+    l.width_mm = width_mm;
+    return l;
+  };
+  PlaneView v;
+  v.add(LineRole::kFront, stub(520, 30, 60));
+  v.add(LineRole::kBack, stub(520, -30, 60));
+  TargetEstimate e;
+  EXPECT_FALSE(inferTarget(v, spec, &e));
+  EXPECT_EQ(e.dropped, 3);
+  // The same pieces as narrow on the plane as the tape: short lines, kept.
+  PlaneView w;
+  w.add(LineRole::kFront, stub(520, 30, 15));
+  w.add(LineRole::kBack, stub(520, -30, 15));
+  EXPECT_TRUE(inferTarget(w, spec, &e));
+  EXPECT_EQ(e.dropped, 0);
+}
+
 TEST(Inference, DropsAShortLineThatClaimsToBeComplete) {
   const TargetSpec spec = test::defaultSpec();
   Box box;
