@@ -41,10 +41,14 @@ double clampd(double v, double lo, double hi) { return std::max(lo, std::min(hi,
 // Offset classes of PushToPose: fractions of the usable half face.
 constexpr double kOffsetFraction[5] = {-1.0, -0.55, 0.0, 0.55, 1.0};
 
-// Planning: the pose error's cost is in units of 50 mm and 10 deg.  A push
+// The request's criterion the claim band is set inside of (issue #8: 50 mm,
+// 10 deg).
+constexpr double kPoseCriterionMm = 50.0;
+constexpr double kPoseCriterionRad = 0.1745;
+// Planning: the pose error's cost is in units of the criterion.  A push
 // is planned for its whole travel (strokes then take it in pieces of at
 // most the request's max_walk_mm), up to this much (mm).
-constexpr double kMm = 50.0, kRad = 0.1745;
+constexpr double kMm = kPoseCriterionMm, kRad = kPoseCriterionRad;
 constexpr double kPlanTravelMaxMm = 600.0;
 // What a change of face costs in those units: the walk round the box (about
 // 20 s to the next face in MuJoCo), and with it the time limit's margin.
@@ -57,16 +61,13 @@ constexpr double kOffsetChangeCost = 0.05;
 constexpr double kPushCost = 0.15;
 constexpr double kMinTravelMm = 20.0;
 // The belief's error added by one stroke (1 sigma): a fixed part and a part
-// in proportion to the pusher's travel (mm, mm/mm, rad), and the request's
-// criterion the claim band is set inside of (issue #8: 50 mm, 10 deg).
+// in proportion to the pusher's travel (mm, mm/mm, rad).
 constexpr double kStrokeSigmaMm = 6.0;
 constexpr double kStrokeSigmaPerMm = 0.04;
 constexpr double kStrokeSigmaRad = 0.02;
 // Before the first stroke, a complete model re-anchors the world on the box
 // while the path walked since the request began is shorter than this (mm).
 constexpr double kReanchorPathMm = 450.0;
-constexpr double kPoseCriterionMm = 50.0;
-constexpr double kPoseCriterionRad = 0.1745;
 
 double faceChangeCost(int from, int to) {
   if (from < 0 || from == to) return 0.0;

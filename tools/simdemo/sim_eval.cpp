@@ -150,6 +150,13 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
     const control::Pose2D& p = stack.locomotion.odometry().pose();
     return w.robot * Pose(p.x, p.y, p.theta);
   };
+  // The Pilot's belief of the box in the true world: its drift-corrected
+  // world frame is the odometry frame the request began in.
+  const auto believedBox = [&] {
+    const control::Pose2D& wo = pilot.worldFromOdom();
+    const control::Pose2D& pb = pilot.box().pose;
+    return w.robot * Pose(wo.x, wo.y, wo.theta) * Pose(pb.x, pb.y, pb.theta);
+  };
   int last_phase = -1, last_state = -1, last_cycles = -1;
   double max_tilt = 0;   // the box's up axis from vertical, the most it reached (rad)
   std::uint64_t contacts_seen = 0;
@@ -196,11 +203,7 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
         const Box b = trueBox(s, spec);
         const msg::TargetModel& m = console.lastTarget();
         const Pose bel = believed();
-        // The Pilot's belief of the box in the true world: its drift-corrected
-        // world frame is the odometry frame the request began in.
-        const control::Pose2D& wo = pilot.worldFromOdom();
-        const control::Pose2D& pb = pilot.box().pose;
-        const Pose bb = w.robot * Pose(wo.x, wo.y, wo.theta) * Pose(pb.x, pb.y, pb.theta);
+        const Pose bb = believedBox();
         // What cognition sees against the truth, both in the robot's own
         // frame (the box's heading taken modulo a half turn).
         const Pose rel = r.inverse() * b.pose;
@@ -248,9 +251,7 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
     res.odo_err_mm = std::hypot(bel.x - out.robot_end.x, bel.y - out.robot_end.y);
     res.odo_err_deg = std::fabs(control::angleDiff(bel.theta, out.robot_end.theta)) * 57.29577951308232;
     if (pilot.haveBox()) {
-      const control::Pose2D& wo = pilot.worldFromOdom();
-      const control::Pose2D& pb = pilot.box().pose;
-      const Pose bb = w.robot * Pose(wo.x, wo.y, wo.theta) * Pose(pb.x, pb.y, pb.theta);
+      const Pose bb = believedBox();
       double dth = std::fabs(control::angleDiff(bb.theta, out.box_end.pose.theta));
       if (dth > 1.5707963267948966) dth = 3.141592653589793 - dth;
       res.belief_err_mm = std::hypot(bb.x - out.box_end.pose.x, bb.y - out.box_end.pose.y);
