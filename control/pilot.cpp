@@ -182,6 +182,7 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   near_waits_ = 0;
   verify_armed_ = false;
   remeasure_ = false;
+  relink_ = Relink{};
   verifications_ = 0;
   unresolved_backoffs_ = 0;
   lend_head_ = false;
@@ -596,6 +597,25 @@ void Pilot::decide(std::uint64_t now) {
                                                 box_.pose, odo_scale_, turn_scale_, drift_rad_per_mm_);
     box_world_ = world_from_odom_ * corrected;
     world_from_odom_ = box_world_ * box_.pose.inverse();
+    const Pose r = robotPose();
+    relink_.pending = tune_.relink_weight > 0.0;
+    relink_.robot = r;
+    relink_.distance_mm = odom_.distance_mm;
+    relink_.world_from_odom = world_from_odom_;
+    relink_.range_mm = std::hypot(box_.pose.x - r.x, box_.pose.y - r.y);
+  } else if (relinkReady()) {
+    // The stroke's end seen again from nearer: the box has stood since, so
+    // where this model puts it, through the odometry since (corrected), is
+    // a second measurement of the same pose.
+    const Pose corrected = correctedForOdometry(relink_.robot, robotPose(),
+                                                std::max(0.0, static_cast<double>(odom_.distance_mm) - relink_.distance_mm),
+                                                box_.pose, odo_scale_, turn_scale_, drift_rad_per_mm_);
+    const Pose near = relink_.world_from_odom * corrected;
+    const double w = tune_.relink_weight;
+    box_world_.theta = normalizeAngle(box_world_.theta + w * angleDiff(near.theta, box_world_.theta));
+    world_from_odom_ = box_world_ * box_.pose.inverse();
+    relink_.pending = false;
+    remeasure_ = false;
   } else if (remeasure_) {
     // A re-model to confirm a push's end, from the modelling range: the
     // box as seen now (the odometry since the stroke is short) replaces
@@ -666,6 +686,13 @@ void Pilot::decide(std::uint64_t now) {
     case msg::PilotRequest::kPushToPose: decidePushToPose(now); break;
     default: decideLook(now); break;
   }
+}
+
+bool Pilot::relinkReady() const {
+  if (!relink_.pending || stroke_.valid || model_.missing != 0) return false;
+  const Pose r = robotPose();
+  const double range = std::hypot(box_.pose.x - r.x, box_.pose.y - r.y);
+  return range <= relink_.range_mm - tune_.relink_nearer_mm && !tooCloseToJudge() && !modelJumped();
 }
 
 bool Pilot::modelJumped() const {

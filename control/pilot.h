@@ -64,6 +64,17 @@ struct PilotTuning {
   // this far away and models again; the stroke is measured from there (mm).
   double model_range_mm = 350.0;
   double max_retreat_mm = 200.0;       // at most this far back after a stroke (mm)
+  // A stroke ends where it began, so the box is modelled from its travel
+  // farther than the modelling range (about 550 mm), where the box top is
+  // seen at a grazing angle and a model's heading is 2-3 deg off.  The
+  // first complete model from at least relink_nearer_mm nearer (the next
+  // placing walk's) measures the stroke's end again, through the odometry
+  // since, corrected by what was learnt while the box stood.  The box's
+  // world heading takes this weight of it (0: the far model alone); its
+  // position stays the far model's (MuJoCo push 60, seed 1: with both, the
+  // belief's position was 152 mm off at the 90th percentile, against 107).
+  double relink_nearer_mm = 100.0;
+  double relink_weight = 0.75;
   double push_rot_tolerance_rad = 0.06;   // PushTarget: rotation to hold or reach (rad)
   double stop_short_mm = 35.0;         // a long push aims this short, then finishes (mm)
   int views_to_average = 6;            // fresh views averaged before each decision
@@ -223,6 +234,18 @@ class Pilot {
   int verifications_ = 0;
   pilot::Box verify_box_;          // the box (odometry frame) at that decision
   bool remeasure_ = false;         // push: the next model re-measures the box (not drift)
+  // The stroke's end, measured from afar, waiting for a nearer model (see
+  // PilotTuning::relink_weight): the odometry pose, path length and
+  // correction when it was measured, and the range it was measured from.
+  struct Relink {
+    bool pending = false;
+    pilot::Pose robot;
+    double distance_mm = 0.0;
+    pilot::Pose world_from_odom;
+    double range_mm = 0.0;
+  };
+  Relink relink_;
+  bool relinkReady() const;   // this model measures the pending stroke end again
   bool lend_head_ = false;         // the head is cognition's view planning's until lend_until_us_
   std::uint64_t lend_until_us_ = 0;
   int look_arounds_ = 0;

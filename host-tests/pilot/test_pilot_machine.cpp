@@ -60,6 +60,10 @@ struct ExactWorld {
   bool cut_at_first_push = false;   // the model was cut when the first push queue came
   bool cutNow() const { return cut_near_mm > 0.0 && cut_seen_near && !cut_cleared; }
   Vec2 odd_shift{0.0, 0.0};
+  // Views with the box centre farther than far_from_mm turn its heading by
+  // far_heading_rad, as MuJoCo views of a box top seen at a grazing angle
+  // are turned 2-3 deg, the same way for a while.
+  double far_from_mm = -1.0, far_heading_rad = 0.0;
   int touches = 0;            // waypoints that ended with the footprint on the box
   // Push strokes (queues that moved the box): the chest's gap to the box
   // when each ended (the least), and the box centre's distance from the
@@ -154,7 +158,9 @@ struct ExactWorld {
         m.x_mm = static_cast<float>(b.pose.x);
         m.y_mm = static_cast<float>(b.pose.y);
         const bool flipped = flip_after_s >= 0.0 && now > flip_after_s * 1e6;
-        m.orientation_rad = static_cast<float>(normalizeAngle(b.pose.theta + (flipped ? 3.14159265 : 0.0)));
+        const bool far = far_from_mm > 0.0 && std::hypot(b.pose.x - robot.x, b.pose.y - robot.y) > far_from_mm;
+        m.orientation_rad = static_cast<float>(
+            normalizeAngle(b.pose.theta + (flipped ? 3.14159265 : 0.0) + (far ? far_heading_rad : 0.0)));
         m.length_mm = static_cast<float>(b.size_y_mm);   // TargetModel: length along the box's y
         m.width_mm = static_cast<float>(b.size_x_mm);
         if (close_shrink_mm > 0.0 && std::hypot(b.pose.x - robot.x, b.pose.y - robot.y) < close_shrink_mm) {
@@ -393,6 +399,32 @@ TEST(PilotMachine, PushStrokesRunOutAndBackFromTheModellingRange) {
   // Back off the face after every stroke: the chest never stays at it.
   EXPECT_GE(w.min_gap_after_push, tune.standoff_mm);
   EXPECT_GE(std::hypot(w.box.pose.x - w.robot.x, w.box.pose.y - w.robot.y), tune.model_range_mm - 45.0);
+}
+
+TEST(PilotMachine, StrokeEndSeenFromAfarIsMeasuredAgainFromNearer) {
+  // MuJoCo push trial 1 (seed 1): each stroke walks back to where it began,
+  // so its end is modelled with the box about 550 mm away, where the box
+  // top is seen at a grazing angle and the model's heading was 2.5-3.3 deg
+  // off, the same way each time; the belief took it all (7 deg off after
+  // three strokes) and the Pilot claimed a failure the box had not made.
+  // The next placing walk's model, from the modelling range, measures the
+  // stroke's end again.  Here views from beyond 460 mm are 3 deg off and
+  // the box never turns: the belief must stay near the truth.
+  ExactWorld w = frontOfBox();
+  w.far_from_mm = 460.0;
+  w.far_heading_rad = 0.052;
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 14);
+  r.push_distance_mm = 500.0f;
+  const Box start = w.box;
+  ASSERT_EQ(w.run(p, 600.0, &r), 1);
+  ASSERT_GE(w.push_queues, 3);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  // The Pilot's own world may be turned from the truth (its first model
+  // was a far one); the turn it believes since the push began may not.
+  const Pose believed = p.worldFromOdom() * p.box().pose;
+  EXPECT_LT(std::fabs(angleDiff(believed.theta, p.startBox().pose.theta)), 0.035) << w.events[0].text;
+  EXPECT_LT(std::fabs(angleDiff(w.box.pose.theta, start.pose.theta)), 1e-9);
 }
 
 TEST(PilotMachine, PushStrokesStartFromACompleteModel) {
