@@ -886,8 +886,10 @@ void Pilot::stepBack(double mm, std::uint64_t now) {
 double Pilot::rotationOffset(const PushPrimitive& base, double travel_mm, double want_rad) const {
   // The line offset (left of the centre, along the face) whose predicted
   // turn over travel_mm is nearest to want_rad; among equals the nearest
-  // to the base line.  Scanned in 5 mm steps over the usable face.
-  const double limit = std::max(0.0, pilot::faceHalfLength(box_, base.face) - 10.0);
+  // to the base line.  Scanned in 5 mm steps over the face and past its
+  // ends while edge_overlap_mm of the chest still meets it.
+  const double limit = std::max(0.0, pilot::faceHalfLength(box_, base.face) +
+                                         std::max(-10.0, fp_.chest_half_width_mm - tune_.edge_overlap_mm));
   double best = base.offset_mm, best_cost = 1e30;
   for (double off = -limit; off <= limit + 1e-9; off += 5.0) {
     PushPrimitive p = base;
@@ -1009,8 +1011,9 @@ void Pilot::decidePush(std::uint64_t now) {
   travel = clampd(travel, 5.0, max_contact);
   // A translation push holds the box's heading: when it has turned (the
   // walk's heading drift carries the box with the chest), push off the
-  // centre line to turn it back over this stroke.
+  // centre line to turn it back over this stroke (a short one).
   if (R == 0.0f && std::fabs(rot) > tol_r) {
+    travel = std::min(travel, std::max(5.0, tune_.correct_travel_mm));
     prim.offset_mm = rotationOffset(prim, travel, -rot);
     start_obj += (prim.offset_mm - left.dot(start_obj)) * left;
     resp = push_adapt_.apply(pilot::predictPush(box_, prim, fp_));

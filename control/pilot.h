@@ -76,6 +76,17 @@ struct PilotTuning {
   double relink_nearer_mm = 100.0;
   double relink_weight = 0.75;
   double push_rot_tolerance_rad = 0.06;   // PushTarget: rotation to hold or reach (rad)
+  // A translation push whose box has turned more than push_rot_tolerance_rad
+  // turns it back with a stroke off the centre line.  On a face narrower
+  // than the chest (a 157 mm face under a 160 mm chest: the pushing model
+  // predicts no turn at any offset on it, and MuJoCo push trial 54, seed 1,
+  // ended 10 deg off after four strokes on the centre) the line moves past
+  // the face's end, as long as edge_overlap_mm of the chest's span still
+  // meets the face: the chest's edge pushes near the corner.  Such a
+  // stroke travels at most correct_travel_mm, then the box is looked at
+  // again (the turn per mm there is the least certain number of the model).
+  double edge_overlap_mm = 35.0;
+  double correct_travel_mm = 60.0;
   double stop_short_mm = 35.0;         // a long push aims this short, then finishes (mm)
   int views_to_average = 6;            // fresh views averaged before each decision
   std::uint64_t settle_us = 150000;    // a view counts once this long after a walk (us)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "control/pilot.h"
+#include "control/pilot_push_model.h"
 #include "host-tests/pilot/exact_feed.h"
 
 namespace hakobu::control {
@@ -65,6 +66,14 @@ struct ExactWorld {
   // are turned 2-3 deg, the same way for a while.
   double far_from_mm = -1.0, far_heading_rad = 0.0;
   int touches = 0;            // waypoints that ended with the footprint on the box
+  // A pushed box also turns: by push_turn_rad_per_mm per mm pushed whatever
+  // the contact (uneven friction under it), and, with push_model_turns, as
+  // the pushing model predicts for where the chest meets the face.  The
+  // largest lateral offset of the robot from the box's centre line at the
+  // start of a push, along the pushed face.
+  double push_turn_rad_per_mm = 0.0;
+  bool push_model_turns = false;
+  double max_push_offset_mm = 0.0;
   // Push strokes (queues that moved the box): the chest's gap to the box
   // when each ended (the least), and the box centre's distance from the
   // robot when the first began.
@@ -104,9 +113,19 @@ struct ExactWorld {
           const double push = w.x_mm - gap;
           pushed = true;
           pushed_here = true;
+          // The face pushed and where on it the robot's centre line meets it.
+          const int face = ((static_cast<int>(std::lround(normalizeAngle(robot.theta - box.pose.theta) / 1.5707963267948966)) % 4) + 4) % 4;
+          const double fa = pilot::faceAngle(face);
+          const Vec2 r_obj = box.pose.inverseTransform(Vec2(robot.x, robot.y));
+          pilot::PushPrimitive prim;
+          prim.face = face;
+          prim.offset_mm = -std::sin(fa) * r_obj.x() + std::cos(fa) * r_obj.y();
+          max_push_offset_mm = std::max(max_push_offset_mm, std::fabs(prim.offset_mm));
+          double turn = push_turn_rad_per_mm * push;
+          if (push_model_turns) turn += pilot::predictPush(box, prim, fp).dtheta * push;
           if (stuck) step = Pose(gap, 0.0, 0.0);
           else box.pose = Pose(box.pose.x + push * std::cos(robot.theta), box.pose.y + push * std::sin(robot.theta),
-                               box.pose.theta);
+                               normalizeAngle(box.pose.theta + turn));
         }
       }
       if (w.kind == msg::Waypoint::kEgocentric && w.x_mm < 0.0f && w.y_mm == 0.0f) ++back_walks;
@@ -425,6 +444,30 @@ TEST(PilotMachine, StrokeEndSeenFromAfarIsMeasuredAgainFromNearer) {
   const Pose believed = p.worldFromOdom() * p.box().pose;
   EXPECT_LT(std::fabs(angleDiff(believed.theta, p.startBox().pose.theta)), 0.035) << w.events[0].text;
   EXPECT_LT(std::fabs(angleDiff(w.box.pose.theta, start.pose.theta)), 1e-9);
+}
+
+TEST(PilotMachine, TurnedBoxIsTurnedBackByPushingPastTheEndOfANarrowFace) {
+  // MuJoCo push trial 54 (seed 1): a 157 mm face pushed with a 160 mm
+  // chest turned the box 7 deg in the first stroke, and no line on the
+  // face could turn it back (the chest covers the centre from any of
+  // them); after four strokes on the centre it stood 10 deg off.  Here
+  // every mm pushed turns the box 0.3 mrad (0.12 rad over the push); the
+  // Pilot pushes with the chest's edge near the face's end to turn it back.
+  ExactWorld w = frontOfBox();
+  w.box.size_x_mm = 300.0;
+  w.box.size_y_mm = 150.0;   // the back face (pushed along +x) is 150 mm long
+  w.push_turn_rad_per_mm = 0.0003;
+  w.push_model_turns = true;
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 15);
+  r.push_distance_mm = 400.0f;
+  const Box start = w.box;
+  ASSERT_EQ(w.run(p, 600.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_LT(std::fabs(angleDiff(w.box.pose.theta, start.pose.theta)), 0.07) << w.events[0].text;
+  EXPECT_GT(w.max_push_offset_mm, 0.5 * start.size_y_mm) << "never pushed past the face's end";
+  const Vec2 d = start.pose.inverseTransform(Vec2(w.box.pose.x, w.box.pose.y));
+  EXPECT_NEAR(std::hypot(d.x(), d.y()), 400.0, 40.0) << w.events[0].text;
 }
 
 TEST(PilotMachine, PushStrokesStartFromACompleteModel) {

@@ -216,14 +216,16 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
         std::fprintf(o.trace,
                      "t %6.2f phase %d state %d cycles %3d | truth robot (%5.0f %5.0f %6.1f) box (%5.0f %5.0f %6.1f)"
                      " touch %d | odometry off %3.0f mm %5.1f deg | model %s views %u (%5.0f %5.0f %6.1f) %3.0fx%3.0f"
-                     " res %d missing %02x view %u | belief box (%5.0f %5.0f %6.1f) | seen off %3.0f mm %5.1f deg | view %s off %3.0f mm %5.1f deg\n",
+                     " res %d missing %02x view %u | belief box (%5.0f %5.0f %6.1f) | seen off %3.0f mm %5.1f deg range %+4.0f at %4.0f | view %s off %3.0f mm %5.1f deg range %+4.0f\n",
                      t, last_phase, st, last_cycles, r.x, r.y, r.theta * 57.2958, b.pose.x, b.pose.y,
                      b.pose.theta * 57.2958, touch ? 1 : 0, std::hypot(bel.x - r.x, bel.y - r.y),
                      control::angleDiff(bel.theta, r.theta) * 57.2958, console.haveTarget() && m.present ? "yes" : "no ",
                      m.views, m.x_mm, m.y_mm, m.orientation_rad * 57.2958, m.length_mm, m.width_mm, m.resolved,
                      m.missing, m.view_status, bb.x, bb.y, bb.theta * 57.2958, std::hypot(seen.x - rel.x, seen.y - rel.y),
-                     control::angleDiff(seen.theta, rel.theta) * 57.2958, lv.present ? "yes" : "no ",
-                     std::hypot(view.x - rel.x, view.y - rel.y), control::angleDiff(view.theta, rel.theta) * 57.2958);
+                     control::angleDiff(seen.theta, rel.theta) * 57.2958, std::hypot(seen.x, seen.y) - std::hypot(rel.x, rel.y),
+                     std::hypot(rel.x, rel.y), lv.present ? "yes" : "no ",
+                     std::hypot(view.x - rel.x, view.y - rel.y), control::angleDiff(view.theta, rel.theta) * 57.2958,
+                     std::hypot(view.x, view.y) - std::hypot(rel.x, rel.y));
       }
     }
     max_tilt = std::max(max_tilt, s.world().boxTilt());
