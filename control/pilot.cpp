@@ -73,12 +73,15 @@ constexpr double kMaxDriftRadPerMm = 0.0002;
 PushTermination pushTermination(double D, double R, double disp, double rot, double rot_tol) {
   PushTermination t;
   // The request's tolerance is 15 % and 10 deg; the Pilot's belief after
-  // strokes carries the model's and the odometry's errors, so it claims
-  // success only within 10 % (at least 12 mm) of the requested distance,
-  // and pushes on while it is more than 40 % of that short.
+  // strokes carries the model's and the odometry's errors, so it stops
+  // pushing within 10 % (at least 12 mm) of the requested distance, and
+  // pushes on while it is more than 40 % of that short.  Beyond the band
+  // but within the request's 15 % is not an overshoot: the belief is still
+  // inside what was asked (MuJoCo push 200, seed 1: of 7 such "overshot"
+  // failures 5 were within the tolerance in truth).
   t.band_mm = std::max(12.0, 0.10 * D);
   t.done_t = D <= 0.0 || disp >= D - 0.4 * t.band_mm;
-  t.over = D > 0.0 && disp > D + t.band_mm;
+  t.over = D > 0.0 && disp > D + std::max(t.band_mm, 0.15 * D);
   t.done_r = R == 0.0 ? std::fabs(rot) <= rot_tol : (R > 0.0 ? rot >= R - 0.035 : rot <= R + 0.035);
   return t;
 }

@@ -330,7 +330,7 @@ class Pilot {
 struct PushTermination {
   double band_mm = 0.0;   // |disp - D| within this: a success claim (mm)
   bool done_t = false;    // the distance is reached (or none was asked)
-  bool over = false;      // pushed beyond the band: an overshoot
+  bool over = false;      // pushed beyond the band and the request's 15 %: an overshoot
   bool done_r = false;    // the rotation is reached (or held, for R == 0)
 };
 PushTermination pushTermination(double D, double R, double disp, double rot, double rot_tol);

@@ -710,9 +710,14 @@ TEST(PilotPush, TerminationBandAndStrokeAim) {
   EXPECT_TRUE(t.done_r);
   t = pushTermination(400.0, 0.0, 380.0, 0.0, 0.06);   // 20 mm short: push on (more than 40 % of the band)
   EXPECT_FALSE(t.done_t);
-  t = pushTermination(400.0, 0.0, 441.0, 0.1, 0.06);   // beyond the band, and turned
-  EXPECT_TRUE(t.over);
+  t = pushTermination(400.0, 0.0, 441.0, 0.1, 0.06);   // beyond the band, within the request: not over; turned
+  EXPECT_TRUE(t.done_t);
+  EXPECT_FALSE(t.over);
   EXPECT_FALSE(t.done_r);
+  t = pushTermination(400.0, 0.0, 461.0, 0.0, 0.06);   // beyond the request's 15 %
+  EXPECT_TRUE(t.over);
+  t = pushTermination(60.0, 0.0, 73.0, 0.0, 0.06);     // short requests: the 12 mm band is the wider
+  EXPECT_TRUE(t.over);
   t = pushTermination(100.0, 0.0, 96.0, 0.0, 0.06);
   EXPECT_DOUBLE_EQ(t.band_mm, 12.0);
   EXPECT_TRUE(t.done_t);
