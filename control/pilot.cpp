@@ -67,6 +67,7 @@ double support(const Box& b, double a) {
 // drift walking straight (0.02 rad/s at 150 mm/s).
 constexpr double kMaxTurnScaleError = 0.1;
 constexpr double kMaxDriftRadPerMm = 0.0002;
+constexpr double kPushCriterionFraction = 0.15;   // PushTarget's distance tolerance: 15 % of the request
 
 }  // namespace
 
@@ -81,7 +82,7 @@ PushTermination pushTermination(double D, double R, double disp, double rot, dou
   // failures 5 were within the tolerance in truth).
   t.band_mm = std::max(12.0, 0.10 * D);
   t.done_t = D <= 0.0 || disp >= D - 0.4 * t.band_mm;
-  t.over = D > 0.0 && disp > D + std::max(t.band_mm, 0.15 * D);
+  t.over = D > 0.0 && disp > D + std::max(t.band_mm, kPushCriterionFraction * D);
   t.done_r = R == 0.0 ? std::fabs(rot) <= rot_tol : (R > 0.0 ? rot >= R - 0.035 : rot <= R + 0.035);
   return t;
 }
@@ -915,6 +916,7 @@ void Pilot::decidePush(std::uint64_t now) {
   }
   const double alpha = req_.push_angle_rad;
   const double D = req_.push_distance_mm, R = req_.push_rotation_rad;
+  const int face = pilot::faceForAngle(alpha);   // the face the line of action meets
   // Progress since the first stroke, in the drift-corrected world.
   const Pose now_w = world_from_odom_ * box_.pose;
   const double disp = have_start_ ? std::hypot(now_w.x - start_box_.pose.x, now_w.y - start_box_.pose.y) : 0.0;
@@ -923,11 +925,8 @@ void Pilot::decidePush(std::uint64_t now) {
   // a box that does not respond as planned must not be pushed for ever.
   {
     PushPrimitive prior;
-    const int f = static_cast<int>(std::lround(normalizeAngle(alpha) / 1.5707963267948966));
-    prior.face = (f % 4 + 4) % 4;
-    const Vec2 s0(req_.goal_x_mm, req_.goal_y_mm);
-    const double fa0 = pilot::faceAngle(prior.face);
-    prior.offset_mm = std::isnan(req_.goal_x_mm) ? 0.0 : -std::sin(fa0) * s0.x() + std::cos(fa0) * s0.y();
+    prior.face = face;
+    prior.offset_mm = std::isnan(req_.goal_x_mm) ? 0.0 : pilot::faceOffset(face, Vec2(req_.goal_x_mm, req_.goal_y_mm));
     const PushResponse pr = pilot::predictPush(box_, prior, fp_);
     double expect = D;
     if (R != 0.0f) expect += std::fabs(R) / std::max(std::fabs(pr.dtheta), 5e-4);
@@ -971,8 +970,7 @@ void Pilot::decidePush(std::uint64_t now) {
     line_shift_mm_ += 25.0 * sign;
   }
   const Vec2 left(-std::sin(alpha), std::cos(alpha));
-  const int fi = static_cast<int>(std::lround(normalizeAngle(alpha) / 1.5707963267948966));
-  const double face_limit = pilot::faceHalfLength(box_, (fi % 4 + 4) % 4) - 5.0;
+  const double face_limit = pilot::faceHalfLength(box_, face) - 5.0;
   if (line_shift_mm_ != 0.0) {
     const double off = left.dot(start_obj) + line_shift_mm_;
     const double clamped = std::max(-face_limit, std::min(face_limit, off));
@@ -980,10 +978,8 @@ void Pilot::decidePush(std::uint64_t now) {
   }
   // The nearest face-normal primitive gives the prior for this line.
   PushPrimitive prim;
-  int face = static_cast<int>(std::lround(normalizeAngle(alpha) / 1.5707963267948966));
-  prim.face = (face % 4 + 4) % 4;
-  const double fa = pilot::faceAngle(prim.face);
-  prim.offset_mm = -std::sin(fa) * start_obj.x() + std::cos(fa) * start_obj.y();
+  prim.face = face;
+  prim.offset_mm = pilot::faceOffset(face, start_obj);
   // Travel after contact still needed, scaled by how the box responded so far.
   PushResponse resp = push_adapt_.apply(pilot::predictPush(box_, prim, fp_));
   double travel = 1e9;

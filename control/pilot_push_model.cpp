@@ -12,6 +12,16 @@ double clampd(double v, double lo, double hi) { return std::max(lo, std::min(hi,
 
 double faceAngle(int face) { return normalizeAngle(static_cast<double>(face) * kHalfPi); }
 
+int faceForAngle(double object_angle) {
+  const int f = static_cast<int>(std::lround(normalizeAngle(object_angle) / kHalfPi));
+  return (f % 4 + 4) % 4;
+}
+
+double faceOffset(int face, const Vec2& object_point) {
+  const double a = faceAngle(face);
+  return -std::sin(a) * object_point.x() + std::cos(a) * object_point.y();
+}
+
 double faceHalfLength(const Box& box, int face) {
   return (face % 2 == 0 ? box.size_y_mm : box.size_x_mm) * 0.5;
 }

@@ -30,6 +30,11 @@ struct PushPrimitive {
 };
 
 double faceAngle(int face);                    // object-centric push heading (rad)
+// The face (0..3) a push along object_angle meets: the face-normal direction nearest it.
+int faceForAngle(double object_angle);
+// Where a line along the face's push direction through object_point meets
+// the face: left of its centre (mm, the PushPrimitive offset).
+double faceOffset(int face, const Vec2& object_point);
 double faceHalfLength(const Box& box, int face);   // half the face's length (mm)
 double faceDepth(const Box& box, int face);        // centre to the face (mm)
 

@@ -308,6 +308,21 @@ TEST(PilotPushModel, CentredPushTranslatesOffsetPushTurns) {
   EXPECT_NEAR(s.x(), -30.0, 1e-9);   // left of +y is -x
 }
 
+TEST(PilotPushModel, FaceForAPushDirectionAndTheOffsetOnIt) {
+  // Each face's own direction, and directions up to 45 deg off it.
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_EQ(faceForAngle(faceAngle(f)), f);
+    EXPECT_EQ(faceForAngle(faceAngle(f) + 0.7), f);
+    EXPECT_EQ(faceForAngle(faceAngle(f) - 0.7), f);
+    EXPECT_EQ(faceForAngle(faceAngle(f) + 2.0 * 3.14159265358979), f);
+  }
+  // Pushing along +x (face 0): left is +y; along +y (face 1): left is -x.
+  EXPECT_NEAR(faceOffset(0, Vec2(-300.0, 40.0)), 40.0, 1e-9);
+  EXPECT_NEAR(faceOffset(1, Vec2(25.0, -300.0)), -25.0, 1e-9);
+  EXPECT_NEAR(faceOffset(2, Vec2(300.0, 40.0)), -40.0, 1e-9);
+  EXPECT_NEAR(faceOffset(3, Vec2(25.0, 300.0)), 25.0, 1e-9);
+}
+
 TEST(PilotPushModel, AdaptationFollowsObservations) {
   PushAdaptation a;
   PushResponse pred;

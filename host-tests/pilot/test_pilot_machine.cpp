@@ -114,12 +114,9 @@ struct ExactWorld {
           pushed = true;
           pushed_here = true;
           // The face pushed and where on it the robot's centre line meets it.
-          const int face = ((static_cast<int>(std::lround(normalizeAngle(robot.theta - box.pose.theta) / 1.5707963267948966)) % 4) + 4) % 4;
-          const double fa = pilot::faceAngle(face);
-          const Vec2 r_obj = box.pose.inverseTransform(Vec2(robot.x, robot.y));
           pilot::PushPrimitive prim;
-          prim.face = face;
-          prim.offset_mm = -std::sin(fa) * r_obj.x() + std::cos(fa) * r_obj.y();
+          prim.face = pilot::faceForAngle(robot.theta - box.pose.theta);
+          prim.offset_mm = pilot::faceOffset(prim.face, box.pose.inverseTransform(Vec2(robot.x, robot.y)));
           max_push_offset_mm = std::max(max_push_offset_mm, std::fabs(prim.offset_mm));
           double turn = push_turn_rad_per_mm * push;
           if (push_model_turns) turn += pilot::predictPush(box, prim, fp).dtheta * push;
