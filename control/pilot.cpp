@@ -180,6 +180,8 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   cycles_ = reacquire_attempts_ = strokes_ = stuck_ = retreats_ = 0;
   have_start_ = false;
   have_anchor_ = false;
+  box_moving_ = false;
+  box_motion_ready_ = false;
   contact_travel_mm_ = 0.0;
   jump_waits_ = 0;
   have_prev_goto_box_ = false;
@@ -260,6 +262,13 @@ bool Pilot::popWaypoints(msg::WaypointQueue* out) {
   if (!out_queue_ready_) return false;
   *out = out_queue_;
   out_queue_ready_ = false;
+  return true;
+}
+
+bool Pilot::popBoxMotion(BoxMotion* out) {
+  if (!box_motion_ready_) return false;
+  *out = box_motion_;
+  box_motion_ready_ = false;
   return true;
 }
 
@@ -395,6 +404,8 @@ void Pilot::finish(std::uint8_t result, std::uint8_t reason, const char* text, d
   lend_head_ = false;
   state_ = State::kIdle;
   phase_ = Phase::kNone;
+  // Ended mid-stroke: where the box stopped is for the views to tell.
+  box_moving_ = false;
 }
 
 // ---- the state machine ------------------------------------------------------
@@ -426,6 +437,10 @@ void Pilot::tick(std::uint64_t now) {
           out_queue_.queue_id = next_queue_id_++;
           out_queue_.mode = msg::WaypointQueue::kAbort;
           out_queue_ready_ = true;
+        }
+        if (box_moving_) {   // the stroke is over: the box stands again
+          box_moving_ = false;
+          box_motion_ready_ = true;
         }
         enterModel(now, now + tune_.settle_us);
       }
@@ -1114,6 +1129,18 @@ void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, std::uint64_
   stroke_.robot_start = r;
   ++strokes_;
   sendWalk(w, n, now);
+  // What the pushing model expects of the box: the tracker predicts with it
+  // when the walk ends (a box pushed along its own length otherwise slides
+  // along its lines and merges with its old views: MuJoCo push trial 112,
+  // seed 1, a 323 mm box modelled 357 mm long after the first stroke).
+  const PushResponse pred = pilot::predictPush(box_, prim, fp_);
+  const PushResponse resp = req_.kind == msg::PilotRequest::kPushTarget ? push_adapt_.apply(pred) : pred;
+  const Pose after = box_.pose * Pose(resp.dx * travel_mm, resp.dy * travel_mm, resp.dtheta * travel_mm);
+  box_motion_.moved = after * box_.pose.inverse();
+  box_motion_.sigma_mm = tune_.stroke_motion_sigma_mm + tune_.stroke_motion_sigma_fraction * travel_mm;
+  box_motion_.sigma_rad = tune_.stroke_motion_sigma_rad + 0.5 * std::fabs(resp.dtheta * travel_mm);
+  box_moving_ = true;
+  box_motion_ready_ = false;
 }
 
 }  // namespace hakobu::control

@@ -87,6 +87,15 @@ struct PilotTuning {
   // again (the turn per mm there is the least certain number of the model).
   double edge_overlap_mm = 35.0;
   double correct_travel_mm = 60.0;
+  // How well the pushing model is expected to know what a stroke did to
+  // the box (BoxMotion's 1 sigma): sigma_mm + sigma_fraction * travel, and
+  // sigma_rad plus half the predicted turn.  The heading's is wide: the
+  // box turns with the walk's heading drift at the chest, which the model
+  // does not predict (MuJoCo push 200, seed 1: 0.06 rad, 84.5 %; 0.15 rad,
+  // 85.5 %), so the views after the stroke decide it.
+  double stroke_motion_sigma_mm = 15.0;
+  double stroke_motion_sigma_fraction = 0.3;
+  double stroke_motion_sigma_rad = 0.15;
   double stop_short_mm = 35.0;         // a long push aims this short, then finishes (mm)
   int views_to_average = 6;            // fresh views averaged before each decision
   std::uint64_t settle_us = 150000;    // a view counts once this long after a walk (us)
@@ -123,6 +132,15 @@ struct PilotTuning {
   int near_waits = 3;
 };
 
+// What a pushing stroke is expected to have done to the box, in the
+// odometry frame: box after = moved * box before, within sigma (1 sigma,
+// about the box centre).
+struct BoxMotion {
+  pilot::Pose moved;
+  double sigma_mm = 0.0;
+  double sigma_rad = 0.0;
+};
+
 class Pilot {
  public:
   enum class State : std::uint8_t { kIdle, kModel, kReacquire, kWalk };
@@ -146,6 +164,14 @@ class Pilot {
   bool popWaypoints(msg::WaypointQueue* out);
   bool popHead(msg::HeadCommand* out);
   bool popEvent(msg::PilotEvent* out);
+
+  // The box while the Pilot pushes it: from the moment a stroke's walk is
+  // sent until that walk ends, views are not of a box standing still
+  // (boxMoving); when it ends, popBoxMotion gives once what the pushing
+  // model expects the stroke did to the box, for the model's tracker to
+  // predict with (vision::TargetTracker::expectMoved) before it measures.
+  bool boxMoving() const { return box_moving_; }
+  bool popBoxMotion(BoxMotion* out);
 
   bool busy() const { return active_; }
   // A request runs and the Pilot aims the head (false while it lends the
@@ -313,6 +339,10 @@ class Pilot {
   double pose_var_rad2_ = 0.0;       // (rad^2)
   bool pose_anchor_complete_ = false;   // the world anchor came from a model missing no points
   double pose_start_path_mm_ = 0.0;     // odometry path length at the first decision (mm)
+
+  bool box_moving_ = false;           // a stroke's walk runs (boxMoving)
+  BoxMotion box_motion_;              // what that stroke is expected to do
+  bool box_motion_ready_ = false;     // the stroke ended: popBoxMotion has it
 
   msg::WaypointQueue out_queue_{};
   bool out_queue_ready_ = false;

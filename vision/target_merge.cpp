@@ -267,6 +267,18 @@ void TargetTracker::reset() {
   displaced_in_row_ = 0;
 }
 
+void TargetTracker::expectMoved(const control::Pose2D& moved, float sigma_mm, float sigma_rad) {
+  if (!model_.present) return;
+  anchor_ = moved * anchor_;
+  cov_[0][0] += sigma_mm * sigma_mm;
+  cov_[1][1] += sigma_mm * sigma_mm;
+  cov_[2][2] += sigma_rad * sigma_rad;
+  have_outlier_ = false;
+  displaced_in_row_ = 0;
+  outliers_in_row_ = 0;
+  publish();
+}
+
 void TargetTracker::publish() {
   published_ = model_.present ? transformEstimate(model_, anchor_) : model_;
 }

@@ -32,7 +32,10 @@
 // A box that moved (pushed, nudged): views that disagree with the model but
 // fit its shape at a displaced pose, several in a row and agreeing on that
 // pose, re-base the model there (the shape is kept).  Views that fit
-// neither rebuild it only when they agree with each other.
+// neither rebuild it only when they agree with each other.  A box the robot
+// itself pushed is expected where the push put it (expectMoved: the model
+// moves there and the correction's uncertainty grows by the push's), so the
+// views after the push measure it as they measure drift.
 // Robot-side: fixed memory, no heap.
 #pragma once
 
@@ -95,6 +98,13 @@ class TargetTracker {
   MergeResult merge(const TargetEstimate& view_ego, const control::Pose2D& world_from_ego) {
     return merge(view_ego, world_from_ego, last_sigma_);
   }
+
+  // The box was moved by the robot (a push): it is expected at
+  // moved * model (odometry frame), within sigma_mm and sigma_rad (1 sigma,
+  // about its centre).  The shape is kept; the next views measure the
+  // correction from there as they measure odometry drift, so a box pushed
+  // along its own lines does not slide along them into its old views.
+  void expectMoved(const control::Pose2D& moved, float sigma_mm, float sigma_rad);
 
   const TargetEstimate& model() const { return published_; }  // world (odometry) frame
   bool present() const { return model_.present; }

@@ -147,6 +147,15 @@ void CognitionObject::drainPilot() {
       expectHead(h);
     }
   }
+  // A push stroke ended: the model goes where the pushing model expects
+  // the box, for the next views to correct.
+  control::Pose2D moved;
+  float sigma_mm = 0, sigma_rad = 0;
+  while (pilot_->popBoxMotion(&moved, &sigma_mm, &sigma_rad)) {
+    tracker_.expectMoved(moved, sigma_mm, sigma_rad);
+    planner_.reset();
+    ++counters_.box_motions;
+  }
   msg::PilotEvent e;
   while (pilot_->popEvent(&e)) {
     if (!event_.send(e)) ++counters_.send_failures;
@@ -223,7 +232,11 @@ void CognitionObject::processView(const vision::PlaneView& v, std::uint32_t fram
     if (odo_count_ == 0) ++counters_.no_odometry;
     if (!head_settled_) ++counters_.unsettled_head;
     const std::uint32_t rebuilds = tracker_.rebuilds() + tracker_.rebases();
-    if (merging_) {
+    // The Pilot pushes the box: it moves with the chest, these views are
+    // not of a box standing still (its motion comes when the stroke ends).
+    const bool pushed = pilot_ && pilot_->boxMoving();
+    if (pushed) ++counters_.pushing;
+    if (merging_ && !pushed) {
       vision::TargetEstimate weighted = view_;
       if (sigma_scale_ != 1.0f) {
         for (vision::Feature& f : weighted.points) f.sigma_mm *= sigma_scale_;

@@ -47,6 +47,16 @@ class PilotSeam {
   virtual bool popHead(msg::HeadCommand* out) = 0;
   virtual bool popEvent(msg::PilotEvent* out) = 0;
   virtual bool busy() const = 0;   // a request is running (it owns the head)
+  // The Pilot pushes the box: views now are not of a box standing still.
+  virtual bool boxMoving() const { return false; }
+  // Once per push stroke, when it ends: the box is expected at moved * model
+  // (odometry frame), within sigma_mm / sigma_rad.
+  virtual bool popBoxMotion(control::Pose2D* moved, float* sigma_mm, float* sigma_rad) {
+    (void)moved;
+    (void)sigma_mm;
+    (void)sigma_rad;
+    return false;
+  }
 };
 
 // The TargetModel message for a model (world frame).
@@ -60,6 +70,8 @@ struct CognitionCounters {
   std::uint32_t walking = 0;        // LineSets taken while the legs were moving
   std::uint32_t merged = 0;         // views merged into the model
   std::uint32_t unsettled_head = 0; // views not merged: the head was moving at exposure
+  std::uint32_t pushing = 0;        // views not merged: the Pilot was pushing the box
+  std::uint32_t box_motions = 0;    // push strokes the tracker predicted the box's motion over
   std::uint32_t head_commands = 0;  // HeadCommands sent
   std::uint32_t looks = 0;          // planned looks ended (the head settled there, or timed out)
   std::uint32_t look_timeouts = 0;  // looks ended because the head never settled at the angles

@@ -26,6 +26,15 @@ class PilotAdapter : public PilotSeam {
   // Cognition plans looks while the Pilot does not aim the head (no request,
   // or the Pilot lends it to complete the model before a success claim).
   bool busy() const override { return pilot_.ownsHead(); }
+  bool boxMoving() const override { return pilot_.boxMoving(); }
+  bool popBoxMotion(control::Pose2D* moved, float* sigma_mm, float* sigma_rad) override {
+    control::BoxMotion m;
+    if (!pilot_.popBoxMotion(&m)) return false;
+    *moved = m.moved;
+    *sigma_mm = static_cast<float>(m.sigma_mm);
+    *sigma_rad = static_cast<float>(m.sigma_rad);
+    return true;
+  }
 
   control::Pilot& pilot() { return pilot_; }
   const control::Pilot& pilot() const { return pilot_; }

@@ -388,3 +388,48 @@ TEST(Merge, AFalselyValidEndDoesNotShortenTheBox) {
   EXPECT_NEAR(t.model().length_mm, box.length, 0.5f);
   EXPECT_TRUE(t.model().length_known);
 }
+
+// The robot pushed the box 180 mm along its own length (the push-stroke
+// prediction from the Pilot, control::BoxMotion): the model goes there and
+// the views after it correct the prediction's error as they correct drift,
+// the box's shape unchanged.  Without the prediction the same views are
+// outliers of the model where the box stood.
+TEST(Merge, APushedBoxIsExpectedWhereThePushPutIt) {
+  const TargetSpec spec = test::defaultSpec();
+  Box box = worldBox();
+  const Pose2D robot = around(box, box.heading);
+  TargetTracker t(spec), without(spec);
+  for (int i = 0; i < 6; ++i) {
+    t.merge(see(spec, box, robot, Sight::all(Window{})), robot);
+    without.merge(see(spec, box, robot, Sight::all(Window{})), robot);
+  }
+  t.expectMoved(Pose2D(), 10, 0.01f);   // nothing moved: nothing changes
+  EXPECT_NEAR(t.model().centre.x, box.cx, 0.5f);
+  const Pose2D before(box.cx, box.cy, box.heading);
+  const Vec2 along{-std::sin(box.heading), std::cos(box.heading)};   // the box's own y: its length
+  box.cx += 180 * along.x;
+  box.cy += 180 * along.y;
+  // The pushing model expected 140 mm and a slight turn.
+  const Pose2D predicted = before * Pose2D(0, 140, 0.03) * before.inverse();
+  t.expectMoved(predicted, 15 + 0.3f * 140, 0.06f);
+  const float expected_off = std::hypot(t.model().centre.x - box.cx, t.model().centre.y - box.cy);
+  EXPECT_NEAR(expected_off, 40.0f, 3.0f);
+  std::mt19937 rng(5);
+  for (int i = 0; i < 6; ++i) {
+    const TargetEstimate v = see(spec, box, robot, Sight::all(Window{}), 2.0f, &rng);
+    EXPECT_EQ(t.merge(v, robot), MergeResult::kMerged) << i;
+    if (i == 0) {
+      EXPECT_EQ(without.merge(v, robot), MergeResult::kRejectedOutlier);
+    }
+  }
+  EXPECT_LT(std::hypot(t.model().centre.x - box.cx, t.model().centre.y - box.cy), 4.0f);
+  EXPECT_LT(std::fabs(test::angleDiff(t.model().heading_rad, box.heading)), 0.01f);
+  EXPECT_NEAR(t.model().length_mm, box.length, 3.0f);
+  EXPECT_NEAR(t.model().width_mm, box.width, 3.0f);
+  EXPECT_EQ(t.rebases(), 0u);
+  EXPECT_EQ(t.rebuilds(), 0u);
+  // An empty tracker has nothing to move.
+  TargetTracker empty(spec);
+  empty.expectMoved(predicted, 50, 0.1f);
+  EXPECT_FALSE(empty.present());
+}

@@ -133,4 +133,82 @@ TEST(PilotInCognition, GotoTheBackThroughTheObjectsPorts) {
   EXPECT_TRUE(looked);
 }
 
+// A Pilot that pushes: while its stroke runs the object merges no views of
+// the box (they are of a box moving with the chest), and when the stroke
+// ends the model goes where the stroke's expected motion puts it, for the
+// next views to correct.
+struct PushingSeam : cognition::PilotSeam {
+  bool moving = false;
+  bool motion_ready = false;
+  control::Pose2D moved;
+  bool request(const msg::PilotRequest&, std::uint64_t) override { return true; }
+  void stop(std::uint64_t) override {}
+  void onOdometry(const msg::Odometry&) override {}
+  void onTarget(const msg::TargetModel&) override {}
+  void onWaypointStatus(const msg::WaypointStatus&) override {}
+  void tick(std::uint64_t) override {}
+  bool popWaypoints(msg::WaypointQueue*) override { return false; }
+  bool popHead(msg::HeadCommand*) override { return false; }
+  bool popEvent(msg::PilotEvent*) override { return false; }
+  bool busy() const override { return false; }
+  bool boxMoving() const override { return moving; }
+  bool popBoxMotion(control::Pose2D* m, float* sigma_mm, float* sigma_rad) override {
+    if (!motion_ready) return false;
+    motion_ready = false;
+    *m = moved;
+    *sigma_mm = 50.0f;
+    *sigma_rad = 0.1f;
+    return true;
+  }
+};
+
+TEST(PilotInCognition, ViewsWhileThePilotPushesAreNotMergedAndTheStrokesMotionMovesTheModel) {
+  cognition::CognitionObject o;
+  o.setTarget(test::defaultSpec(), roles());
+  PushingSeam pilot;
+  o.setPilot(&pilot);
+  std::uint64_t t = 0;
+  std::uint32_t frame = 0;
+  test::Box b;   // 450 mm ahead of the robot at the origin, pushed along its length (its own y)
+  b.cx = 450.0f;
+  b.cy = 0.0f;
+  b.heading = 1.5707963f;
+  b.length = 300.0f;
+  b.width = 150.0f;
+  auto look = [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      t += 33367;
+      msg::Odometry odo{};
+      odo.timestamp_us = t;
+      observer(o, "Odometry").deliver(&odo);
+      o.processView(test::render(test::defaultSpec(), b, test::Sight::all(test::Window{})), ++frame, t);
+    }
+  };
+  look(10);
+  ASSERT_TRUE(o.tracker().present());
+  const std::uint32_t views = o.tracker().views();
+  EXPECT_NEAR(o.tracker().model().centre.x, 450.0f, 2.0f);
+  // The stroke: the box goes 150 mm on while the views see it go.
+  pilot.moving = true;
+  for (int i = 0; i < 10; ++i) {
+    b.cx += 15.0f;
+    look(1);
+  }
+  EXPECT_EQ(o.tracker().views(), views);
+  EXPECT_EQ(o.counters().pushing, 10u);
+  EXPECT_NEAR(o.tracker().model().centre.x, 450.0f, 2.0f);
+  // It ends: the Pilot expected 120 mm; the views after it say 150.
+  pilot.moving = false;
+  pilot.moved = control::Pose2D(120.0, 0.0, 0.0);
+  pilot.motion_ready = true;
+  look(1);
+  EXPECT_EQ(o.counters().box_motions, 1u);
+  look(8);
+  EXPECT_GT(o.tracker().views(), views);
+  EXPECT_NEAR(o.tracker().model().centre.x, 600.0f, 4.0f);
+  EXPECT_NEAR(o.tracker().model().centre.y, 0.0f, 4.0f);
+  EXPECT_NEAR(o.tracker().model().length_mm, 300.0f, 4.0f);
+  EXPECT_EQ(o.tracker().rebases() + o.tracker().rebuilds(), 0u);
+}
+
 }  // namespace

@@ -78,6 +78,9 @@ struct ExactWorld {
   // when each ended (the least), and the box centre's distance from the
   // robot when the first began.
   int push_queues = 0;
+  std::vector<Pose> push_moves;        // what each stroke did to the box (after * before^-1)
+  std::vector<BoxMotion> box_motions;  // what the Pilot expected of each (popBoxMotion)
+  int moving_while_idle = 0;           // steps the Pilot said the box moves with no walk running
   double min_gap_after_push = 1e9;
   double first_push_from_mm = -1.0;
   std::uint64_t now = 0;
@@ -135,6 +138,7 @@ struct ExactWorld {
       if (push_queues++ == 0) first_push_from_mm = std::hypot(box_before_queue.pose.x - robot_before.x,
                                                               box_before_queue.pose.y - robot_before.y);
       min_gap_after_push = std::min(min_gap_after_push, pilot::chestGap(box, robot, fp));
+      push_moves.push_back(box.pose * box_before_queue.pose.inverse());
     }
     queue_state = msg::WaypointStatus::kRunning;
     busy_until = now + 500000;
@@ -212,6 +216,9 @@ struct ExactWorld {
       }
       msg::WaypointQueue q;
       while (p.popWaypoints(&q)) walk(q);
+      if (p.boxMoving() && queue_state != msg::WaypointStatus::kRunning) ++moving_while_idle;
+      BoxMotion bm;
+      while (p.popBoxMotion(&bm)) box_motions.push_back(bm);
       const bool lent = p.busy() && !p.ownsHead();
       if (lent) lent_s += 0.032;
       msg::HeadCommand h;
@@ -394,6 +401,32 @@ TEST(PilotMachine, PushTargetPushesTheRequestedDistanceAndStops) {
   const Vec2 d = start.pose.inverseTransform(Vec2(w.box.pose.x, w.box.pose.y));
   EXPECT_GT(d.x(), 380.0);
   EXPECT_LT(std::fabs(d.y()), 10.0);
+}
+
+TEST(PilotMachine, EachStrokeTellsTheTrackerWhereThePushingModelExpectsTheBox) {
+  // The model's tracker merges no views while a stroke walks and, when it
+  // ends, moves the model by what the Pilot expected the stroke to do
+  // (vision::TargetTracker::expectMoved): once per stroke, close to what
+  // the stroke did, and within the sigma it gives.
+  ExactWorld w = frontOfBox();
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 13);
+  r.push_distance_mm = 400.0f;
+  ASSERT_EQ(w.run(p, 400.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  ASSERT_GE(w.push_queues, 2);
+  ASSERT_EQ(w.box_motions.size(), w.push_moves.size());
+  EXPECT_EQ(w.moving_while_idle, 0);
+  EXPECT_FALSE(p.boxMoving());
+  for (std::size_t i = 0; i < w.push_moves.size(); ++i) {
+    const Pose& did = w.push_moves[i];
+    const Pose& expected = w.box_motions[i].moved;
+    const double moved = std::hypot(did.x, did.y);
+    EXPECT_GT(moved, 5.0) << i;
+    EXPECT_LT(std::hypot(expected.x - did.x, expected.y - did.y), w.box_motions[i].sigma_mm) << i;
+    EXPECT_LT(std::fabs(angleDiff(expected.theta, did.theta)), w.box_motions[i].sigma_rad) << i;
+    EXPECT_GT(w.box_motions[i].sigma_mm, 0.0);
+  }
 }
 
 TEST(PilotMachine, PushStrokesRunOutAndBackFromTheModellingRange) {
