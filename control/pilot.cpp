@@ -68,6 +68,12 @@ double support(const Box& b, double a) {
 constexpr double kMaxTurnScaleError = 0.1;
 constexpr double kMaxDriftRadPerMm = 0.0002;
 constexpr double kPushCriterionFraction = 0.15;   // PushTarget's distance tolerance: 15 % of the request
+// ... and its heading tolerance, 10 deg.  The Pilot pushes on while its
+// belief is beyond push_rot_tolerance_rad; when it can push no more, a
+// belief within this is the success the request asked for (MuJoCo push 200,
+// seed 1: at 0.13 rad, 4 of 10 "cannot turn it back" failures believed
+// 8-10 deg were within the tolerance in truth, 3 were not).
+constexpr double kPushHeadingCriterionRad = 0.17453292519943295;
 
 }  // namespace
 
@@ -84,6 +90,7 @@ PushTermination pushTermination(double D, double R, double disp, double rot, dou
   t.done_t = D <= 0.0 || disp >= D - 0.4 * t.band_mm;
   t.over = D > 0.0 && disp > D + std::max(t.band_mm, kPushCriterionFraction * D);
   t.done_r = R == 0.0 ? std::fabs(rot) <= rot_tol : (R > 0.0 ? rot >= R - 0.035 : rot <= R + 0.035);
+  t.heading_met = std::fabs(rot - R) <= kPushHeadingCriterionRad;
   return t;
 }
 
@@ -960,7 +967,7 @@ void Pilot::decidePush(std::uint64_t now) {
   if (pushing_ && done_t && (done_r || over)) {
     if (!confirmed(now)) return;
     char text[48];
-    const bool ok = !over && (R == 0.0f || std::fabs(rot_err) <= 0.13);
+    const bool ok = !over && (R == 0.0f || term.heading_met);
     if (ok) {
       std::snprintf(text, sizeof text, "pushed %.0f mm, turned %.1f deg", disp, rot * 57.29578);
       finish(msg::PilotEvent::kSuccess, msg::PilotEvent::kNone, text, std::fabs(disp - D), rot_err, now);
@@ -1009,7 +1016,7 @@ void Pilot::decidePush(std::uint64_t now) {
     if (travel < 20.0) {
       if (!confirmed(now)) return;
       char text[48];
-      const bool ok = std::fabs(rot) <= 0.13;
+      const bool ok = term.heading_met;
       std::snprintf(text, sizeof text, "pushed %.0f mm, turned %.1f deg", disp, rot * 57.29578);
       finish(ok ? msg::PilotEvent::kSuccess : msg::PilotEvent::kFailure,
              ok ? msg::PilotEvent::kNone : msg::PilotEvent::kUnreachable, text, std::fabs(disp - D), rot_err, now);

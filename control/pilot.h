@@ -362,6 +362,9 @@ struct PushTermination {
   bool done_t = false;    // the distance is reached (or none was asked)
   bool over = false;      // pushed beyond the band and the request's 15 %: an overshoot
   bool done_r = false;    // the rotation is reached (or held, for R == 0)
+  // The heading within the request's 10 deg of R: when no more pushing is
+  // possible, the success the request asked for.
+  bool heading_met = false;
 };
 PushTermination pushTermination(double D, double R, double disp, double rot, double rot_tol);
 // The box travel the next stroke aims at with remaining_mm still to go:

@@ -756,6 +756,12 @@ TEST(PilotPush, TerminationBandAndStrokeAim) {
   EXPECT_FALSE(pushTermination(0.0, 0.4, 0.0, 0.3, 0.06).done_r);
   EXPECT_TRUE(pushTermination(0.0, -0.4, 0.0, -0.38, 0.06).done_r);
   EXPECT_FALSE(pushTermination(0.0, -0.4, 0.0, 0.38, 0.06).done_r);
+  // The heading the request asked for: within 10 deg of R, either side.
+  EXPECT_TRUE(pushTermination(400.0, 0.0, 400.0, 0.16, 0.06).heading_met);
+  EXPECT_TRUE(pushTermination(400.0, 0.0, 400.0, -0.17, 0.06).heading_met);
+  EXPECT_FALSE(pushTermination(400.0, 0.0, 400.0, 0.18, 0.06).heading_met);
+  EXPECT_TRUE(pushTermination(0.0, 0.4, 0.0, 0.25, 0.06).heading_met);
+  EXPECT_FALSE(pushTermination(0.0, 0.4, 0.0, 0.2, 0.06).heading_met);
   // Strokes: short of a far goal by 20 % (at least stop_short), all of a near one.
   EXPECT_DOUBLE_EQ(pushStrokeAim(400.0, 35.0), 320.0);
   EXPECT_DOUBLE_EQ(pushStrokeAim(150.0, 35.0), 115.0);
