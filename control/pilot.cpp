@@ -74,6 +74,7 @@ constexpr double kPushCriterionFraction = 0.15;   // PushTarget's distance toler
 // seed 1: at 0.13 rad, 4 of 10 "cannot turn it back" failures believed
 // 8-10 deg were within the tolerance in truth, 3 were not).
 constexpr double kPushHeadingCriterionRad = 0.17453292519943295;
+constexpr double kLastStrokeAimFraction = 0.8;   // of what is left, near the goal (pushStrokeAim)
 
 }  // namespace
 
@@ -100,7 +101,12 @@ double pushStrokeAim(double remaining_mm, double stop_short_mm) {
   // per stroke (the chest's gap, the box sliding on) is the least certain
   // number here, so the margin grows with what is left.
   if (remaining_mm > 3.0 * stop_short_mm) return remaining_mm - std::max(stop_short_mm, 0.2 * remaining_mm);
-  return remaining_mm;
+  // Near the goal too: the stroke's gap to the face is measured from a
+  // model whose range error (some 15-20 mm) is the size of what is left,
+  // and a short stroke that overshoots cannot be undone (MuJoCo faults
+  // trial 12, seed 1: 31 mm aimed, the box moved 70).  Push 200: 87.5 ->
+  // 88.0 % (seed 1), 86.5 -> 89.5 % (seed 2).
+  return kLastStrokeAimFraction * remaining_mm;
 }
 
 Pose correctedForOdometry(const Pose& robot_before, const Pose& robot_now, double walked_mm, const Pose& seen,

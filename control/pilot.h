@@ -368,7 +368,7 @@ struct PushTermination {
 };
 PushTermination pushTermination(double D, double R, double disp, double rot, double rot_tol);
 // The box travel the next stroke aims at with remaining_mm still to go:
-// all of it near the goal, short of it (by stop_short_mm or 20 %) when far.
+// short of it by stop_short_mm or 20 % when far, 80 % of it near the goal.
 double pushStrokeAim(double remaining_mm, double stop_short_mm);
 
 // A box seen (odometry frame) with the robot at robot_now after a walk from

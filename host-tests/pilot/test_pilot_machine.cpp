@@ -762,10 +762,11 @@ TEST(PilotPush, TerminationBandAndStrokeAim) {
   EXPECT_FALSE(pushTermination(400.0, 0.0, 400.0, 0.18, 0.06).heading_met);
   EXPECT_TRUE(pushTermination(0.0, 0.4, 0.0, 0.25, 0.06).heading_met);
   EXPECT_FALSE(pushTermination(0.0, 0.4, 0.0, 0.2, 0.06).heading_met);
-  // Strokes: short of a far goal by 20 % (at least stop_short), all of a near one.
+  // Strokes: short of a far goal by 20 % (at least stop_short), 80 % of a near one.
   EXPECT_DOUBLE_EQ(pushStrokeAim(400.0, 35.0), 320.0);
   EXPECT_DOUBLE_EQ(pushStrokeAim(150.0, 35.0), 115.0);
-  EXPECT_DOUBLE_EQ(pushStrokeAim(90.0, 35.0), 90.0);
+  EXPECT_DOUBLE_EQ(pushStrokeAim(90.0, 35.0), 72.0);
+  EXPECT_DOUBLE_EQ(pushStrokeAim(30.0, 35.0), 24.0);
   EXPECT_DOUBLE_EQ(pushStrokeAim(-5.0, 35.0), 0.0);
 }
 
