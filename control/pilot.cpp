@@ -1046,10 +1046,10 @@ void Pilot::decidePush(std::uint64_t now) {
     resp = push_adapt_.apply(pilot::predictPush(box_, prim, fp_));
   }
   push_prim_ = prim;
-  pushStroke(prim, travel, now);
+  pushStroke(prim, travel, resp, now);
 }
 
-void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, std::uint64_t now) {
+void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, const PushResponse& expected, std::uint64_t now) {
   const double alpha = pilot::faceAngle(prim.face);
   // The stroke starts from the modelling range (at least the standoff):
   // the models before and after it see the whole box (a long face's far
@@ -1146,12 +1146,11 @@ void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, std::uint64_
   // when the walk ends (a box pushed along its own length otherwise slides
   // along its lines and merges with its old views: MuJoCo push trial 112,
   // seed 1, a 323 mm box modelled 357 mm long after the first stroke).
-  const PushResponse pred = pilot::predictPush(box_, prim, fp_);
-  const PushResponse resp = req_.kind == msg::PilotRequest::kPushTarget ? push_adapt_.apply(pred) : pred;
-  const Pose after = box_.pose * Pose(resp.dx * travel_mm, resp.dy * travel_mm, resp.dtheta * travel_mm);
+  const Pose after =
+      box_.pose * Pose(expected.dx * travel_mm, expected.dy * travel_mm, expected.dtheta * travel_mm);
   box_motion_.moved = after * box_.pose.inverse();
   box_motion_.sigma_mm = tune_.stroke_motion_sigma_mm + tune_.stroke_motion_sigma_fraction * travel_mm;
-  box_motion_.sigma_rad = tune_.stroke_motion_sigma_rad + 0.5 * std::fabs(resp.dtheta * travel_mm);
+  box_motion_.sigma_rad = tune_.stroke_motion_sigma_rad + 0.5 * std::fabs(expected.dtheta * travel_mm);
   box_moving_ = true;
   box_motion_ready_ = false;
 }

@@ -220,7 +220,10 @@ class Pilot {
   // cancels over the way back), from a push start at the modelling range;
   // or, when the robot is not there, the walk that places it (the box
   // still stands, so it corrects that walk's error).
-  void pushStroke(const pilot::PushPrimitive& prim, double travel_mm, std::uint64_t now);
+  // One stroke along prim for travel_mm after contact; expected: the box's
+  // response per mm the caller planned with (for the tracker, BoxMotion).
+  void pushStroke(const pilot::PushPrimitive& prim, double travel_mm, const pilot::PushResponse& expected,
+                  std::uint64_t now);
   bool tooCloseToJudge() const;
   // A present model whose orientation is still unresolved, its centre
   // within the modelling range (+50 mm) of the robot.

@@ -248,7 +248,8 @@ void Pilot::decidePushToPose(std::uint64_t now) {
   // This stroke's share: a long push stops short and finishes after a look
   // (the box's response is the least certain number here).
   const double travel = std::min(pushStrokeAim(best_travel, tune_.stop_short_mm), static_cast<double>(req_.max_walk_mm));
-  pushStroke(best_prim, travel, now);
+  // The tracker is told the pushing model's prior (not this class's adapted response).
+  pushStroke(best_prim, travel, pilot::predictPush(box_, best_prim, fp_), now);
 }
 
 
