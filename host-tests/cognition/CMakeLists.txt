@@ -1,6 +1,6 @@
 # The Target (box) model and the cognition object.
 set(cognition_tests test_target_spec.cpp test_target_infer.cpp test_target_merge.cpp
-    test_target_view.cpp test_cognition_object.cpp test_target_aim.cpp test_target_project.cpp)
+    test_target_view.cpp test_cognition_object.cpp test_target_aim.cpp test_target_project.cpp test_landmarks.cpp)
 hakobu_portable_test(test_cognition SOURCES ${cognition_tests}
   DEPS hakobu_cognition_object hakobu_vision hakobu_config)
 if(HAKOBU_SANITIZE)
