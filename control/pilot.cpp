@@ -264,6 +264,23 @@ void Pilot::onTarget(const msg::TargetModel& m) {
   have_model_ = true;
 }
 
+void Pilot::onLocalisation(const Pose& world_from_odom, double sigma_mm, double sigma_rad, std::uint64_t fix_us) {
+  fix_.have = true;
+  fix_.world_from_odom = world_from_odom;
+  fix_.sigma_mm = sigma_mm;
+  fix_.sigma_rad = sigma_rad;
+  fix_.fix_us = fix_us;
+  fix_.distance_mm = odom_.distance_mm;
+  fix_.theta_rad = odom_.theta_rad;
+}
+
+bool Pilot::landmarkFixUsable(std::uint64_t now) const {
+  return fix_.have && now >= fix_.fix_us && now - fix_.fix_us <= tune_.landmark_fresh_us &&
+         fix_.sigma_mm <= tune_.landmark_sigma_mm && fix_.sigma_rad <= tune_.landmark_sigma_rad &&
+         have_odom_ && odom_.distance_mm - fix_.distance_mm < 30.0 &&
+         std::fabs(angleDiff(odom_.theta_rad, fix_.theta_rad)) < 0.1;
+}
+
 void Pilot::onWaypointStatus(const msg::WaypointStatus& s) {
   status_ = s;
   have_status_ = true;
@@ -702,6 +719,13 @@ void Pilot::decide(std::uint64_t now) {
       }
     }
     world_from_odom_ = box_world_ * box_.pose.inverse();
+  }
+  if (landmarkFixUsable(now)) {
+    // The floor landmarks place the odometry frame in the world: the box is
+    // where this model puts it through that, whatever the odometry did
+    // through the strokes before.
+    world_from_odom_ = fix_.world_from_odom;
+    box_world_ = world_from_odom_ * box_.pose;
   }
   remeasure_ = false;
   rel_robot_ = box_.pose.inverse() * robotPose();

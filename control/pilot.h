@@ -130,6 +130,12 @@ struct PilotTuning {
   // about 50 mm from the face (mm).
   double near_chest_mm = 120.0;
   int near_waits = 3;
+  // A landmark fix is used when a floor line was seen at most this long ago,
+  // the robot has not walked or turned since, and the localiser is at least
+  // this sure (us, mm, rad).
+  std::uint64_t landmark_fresh_us = 3000000;
+  double landmark_sigma_mm = 30.0;
+  double landmark_sigma_rad = 0.025;
 };
 
 // What a pushing stroke is expected to have done to the box, in the
@@ -159,6 +165,13 @@ class Pilot {
   void onOdometry(const msg::Odometry& o);
   void onTarget(const msg::TargetModel& m);
   void onWaypointStatus(const msg::WaypointStatus& s);
+  // A landmark fix (vision/landmarks.h, cognition's Localiser): the odometry
+  // frame in the world of the floor landmarks' map, its 1-sigma position
+  // (mm) and heading (rad), and when the last floor line was seen (us).
+  // While a fix is current and sure (PilotTuning landmark_*), the Pilot's
+  // world is the map's: the box's world pose is the fix through the model,
+  // and no odometry is carried through push strokes.
+  void onLocalisation(const pilot::Pose& world_from_odom, double sigma_mm, double sigma_rad, std::uint64_t fix_us);
   void tick(std::uint64_t now_us);
 
   bool popWaypoints(msg::WaypointQueue* out);
@@ -302,6 +315,16 @@ class Pilot {
   pilot::Box start_box_;       // at the first push stroke, drift-corrected world
   bool have_box_ = false, have_start_ = false;
   pilot::Pose world_from_odom_;   // odometry drift correction (see decide())
+  // The latest landmark fix (onLocalisation).
+  struct LandmarkFix {
+    bool have = false;
+    pilot::Pose world_from_odom;
+    double sigma_mm = 0.0, sigma_rad = 0.0;
+    std::uint64_t fix_us = 0;
+    double distance_mm = 0.0, theta_rad = 0.0;   // the odometry when it came
+  };
+  LandmarkFix fix_;
+  bool landmarkFixUsable(std::uint64_t now) const;
   pilot::Pose box_world_;         // the box in the corrected world
   bool have_anchor_ = false;
   double contact_travel_mm_ = 0.0;   // pusher travel after contact, this request (mm)

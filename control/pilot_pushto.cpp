@@ -102,7 +102,7 @@ void Pilot::decidePushToPose(std::uint64_t now) {
     // goal with it).  The first complete model replaces it while the robot
     // has walked too little for its odometry to be worse than that.
     pose_anchor_complete_ = true;
-    if (odom_.distance_mm - pose_start_path_mm_ < kReanchorPathMm) {
+    if (odom_.distance_mm - pose_start_path_mm_ < kReanchorPathMm && !landmarkFixUsable(now)) {
       box_world_ = box_.pose;
       world_from_odom_ = Pose();
     }
@@ -113,6 +113,11 @@ void Pilot::decidePushToPose(std::uint64_t now) {
     const double travel = std::max(0.0, stroke_.forward_mm - stroke_.gap_mm);
     pose_var_mm2_ += kStrokeSigmaMm * kStrokeSigmaMm + (kStrokeSigmaPerMm * travel) * (kStrokeSigmaPerMm * travel);
     pose_var_rad2_ += kStrokeSigmaRad * kStrokeSigmaRad;
+  }
+  if (landmarkFixUsable(now)) {
+    // The landmarks bound the belief: the fix's uncertainty and the model's.
+    pose_var_mm2_ = fix_.sigma_mm * fix_.sigma_mm + kStrokeSigmaMm * kStrokeSigmaMm;
+    pose_var_rad2_ = fix_.sigma_rad * fix_.sigma_rad + kStrokeSigmaRad * kStrokeSigmaRad;
   }
   observeStroke();
   if (stuck_ >= 3) {

@@ -224,8 +224,16 @@ bool Localiser::observe(const PlaneLine& seg, std::uint8_t colour, const Pose2D&
   const Eigen::Vector2d pb = body_from_ego.transform(Eigen::Vector2d(seg.b.x, seg.b.y));
   const Eigen::Vector2d qa = x_.transform(pa), qb = x_.transform(pb);
   const Eigen::Vector2d xr(x_.x, x_.y);
-  const double ra2 = static_cast<double>(seg.sigma_a_mm) * seg.sigma_a_mm + p_.end_floor_mm * p_.end_floor_mm;
-  const double rb2 = static_cast<double>(seg.sigma_b_mm) * seg.sigma_b_mm + p_.end_floor_mm * p_.end_floor_mm;
+  const double range_a = std::hypot(seg.a.x, seg.a.y), range_b = std::hypot(seg.b.x, seg.b.y);
+  if (range_a > p_.max_range_mm || range_b > p_.max_range_mm) {
+    ++counters_.far;
+    return false;
+  }
+  auto endVar = [&](double sigma, double range_mm) {
+    const double r = p_.range_sigma_mm_per_m2 * (range_mm * 1e-3) * (range_mm * 1e-3);
+    return sigma * sigma + p_.end_floor_mm * p_.end_floor_mm + r * r;
+  };
+  const double ra2 = endVar(seg.sigma_a_mm, range_a), rb2 = endVar(seg.sigma_b_mm, range_b);
   const Eigen::Vector2d dir = (qb - qa) / len;
   int best = -1;
   double best_d2 = p_.gate_chi2;
@@ -276,6 +284,12 @@ bool Localiser::observe(const PlaneLine& seg, std::uint8_t colour, const Pose2D&
     ++counters_.rejected;
     return false;
   }
+  last_.seg = seg;
+  last_.odom_from_ego = odom_from_ego;
+  last_.line = best;
+  last_.d2 = static_cast<float>(best_d2);
+  last_.offset_a_mm = static_cast<float>(-bnu[0]);
+  last_.offset_b_mm = static_cast<float>(-bnu[1]);
   // K = P H^T S^-1; x += K nu; P = (I - K H) P.
   const double det = bS[0][0] * bS[1][1] - bS[0][1] * bS[1][0];
   const double Si[2][2] = {{bS[1][1] / det, -bS[0][1] / det}, {-bS[1][0] / det, bS[0][0] / det}};
@@ -301,6 +315,10 @@ bool Localiser::observe(const PlaneLine& seg, std::uint8_t colour, const Pose2D&
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < i; ++j) N[i][j] = N[j][i] = 0.5 * (N[i][j] + N[j][i]);
   std::memcpy(P_, N, sizeof P_);
+  const double min_mm2 = p_.min_sigma_mm * p_.min_sigma_mm, min_rad2 = p_.min_sigma_rad * p_.min_sigma_rad;
+  P_[0][0] = std::max(P_[0][0], min_mm2);
+  P_[1][1] = std::max(P_[1][1], min_mm2);
+  P_[2][2] = std::max(P_[2][2], min_rad2);
   x_ = Pose2D(x_.x + dx[0], x_.y + dx[1], x_.theta + dx[2]);
   ++counters_.accepted;
   have_fix_ = true;

@@ -69,9 +69,17 @@ struct LocaliserParams {
   double heading_per_sqrt_mm = 0.002;
   double heading_per_rad = 0.05;
   double position_per_sqrt_mm = 0.6;
-  // A seen end's perpendicular offset: its projection's sigma and this added
-  // (camera calibration, the body's pitch while it stands).
+  // A seen end's perpendicular offset: its projection's sigma, this added,
+  // and a term growing with the square of its range (a small error in the
+  // body's pitch moves far floor points most; MuJoCo push trial 3, seed 1:
+  // ends 1 m away 40 mm off, the same in frame after frame).  The errors of
+  // one standing pose repeat from frame to frame, so the estimate is never
+  // taken as surer than min_sigma_* either.
   double end_floor_mm = 8.0;
+  double range_sigma_mm_per_m2 = 40.0;
+  double max_range_mm = 1500.0;    // ends farther than this are not used
+  double min_sigma_mm = 8.0;
+  double min_sigma_rad = 0.01;
   double min_segment_mm = 60.0;    // shorter segments carry too little heading
   double max_angle_rad = 0.35;     // a segment this far from a line's direction is not it
   double along_margin_mm = 150.0;  // how far past a line's ends a segment may lie
@@ -85,6 +93,16 @@ struct LocaliserCounters {
   std::uint32_t accepted = 0;   // matched to a map line and merged
   std::uint32_t rejected = 0;   // no map line within the gate
   std::uint32_t short_ = 0;     // too short to use
+  std::uint32_t far = 0;        // an end beyond max_range_mm
+};
+
+// The latest segment the localiser merged: what was seen and what it matched.
+struct LandmarkObservation {
+  PlaneLine seg;                 // ego frame, as offered
+  control::Pose2D odom_from_ego;  // the body at the exposure (odometry frame)
+  int line = -1;                 // map line it was matched to
+  float d2 = 0;                  // its Mahalanobis distance squared
+  float offset_a_mm = 0, offset_b_mm = 0;   // the ends' offsets from the line before the update (mm)
 };
 
 class Localiser {
@@ -118,6 +136,7 @@ class Localiser {
   std::uint64_t lastFixUs() const { return last_fix_us_; }
   const LocaliserCounters& counters() const { return counters_; }
   const LocaliserParams& params() const { return p_; }
+  const LandmarkObservation& lastObservation() const { return last_; }
 
  private:
   LocaliserParams p_;
@@ -130,6 +149,7 @@ class Localiser {
   bool have_fix_ = false;
   std::uint64_t last_fix_us_ = 0;
   LocaliserCounters counters_;
+  LandmarkObservation last_;
 };
 
 }  // namespace hakobu::vision

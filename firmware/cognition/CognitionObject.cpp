@@ -65,6 +65,45 @@ void CognitionObject::setTarget(const vision::TargetSpec& spec, const vision::Ro
   looking_ = false;
 }
 
+void CognitionObject::setLandmarks(const vision::LandmarkMap& map) {
+  localiser_.setMap(map);
+  landmark_colours_ = 0;
+  for (std::uint32_t c = 1; c < 32 && landmark_colours_ < kMaxLandmarkColours; ++c) {
+    if (!(map.colour_mask & (1u << c))) continue;
+    vision::RoleTable& t = landmark_roles_[landmark_colours_];
+    for (vision::LineRole& r : t.role) r = vision::LineRole::kNone;
+    t.role[c] = vision::LineRole::kFront;
+    t.colour[0] = static_cast<std::uint8_t>(c);
+    t.colour[1] = t.colour[2] = 0;
+    landmark_colour_[landmark_colours_++] = static_cast<std::uint8_t>(c);
+  }
+  if (odo_count_) {
+    const msg::Odometry& o = odo_[(odo_next_ - 1 + kOdoHistory) % kOdoHistory];
+    localiser_.onOdometry(control::Pose2D(o.x_mm, o.y_mm, o.theta_rad), o.distance_mm);
+  }
+}
+
+void CognitionObject::localise(const msg::LineSet& m) {
+  // The map's tape lies on the floor: its colours' segments onto z = 0.
+  const control::Pose2D pose = poseAt(m.timestamp_us);
+  bool used = false;
+  for (int k = 0; k < landmark_colours_; ++k) {
+    vision::PlaneView floor;
+    if (projector_->project(m, landmark_roles_[k], 0.0f, &floor) == 0) continue;
+    const std::size_t n = floor.count[static_cast<std::size_t>(vision::LineRole::kFront)];
+    for (std::size_t i = 0; i < n; ++i) {
+      used |= localiser_.observe(floor.seg[static_cast<std::size_t>(vision::LineRole::kFront)][i],
+                                 landmark_colour_[k], pose, m.timestamp_us);
+    }
+  }
+  if (!used) return;
+  ++counters_.landmark_frames;
+  if (pilot_) {
+    pilot_->onLocalisation(localiser_.worldFromOdom(), static_cast<float>(localiser_.positionSigma()),
+                           static_cast<float>(localiser_.headingSigma()), localiser_.lastFixUs());
+  }
+}
+
 control::Pose2D CognitionObject::poseAt(std::uint64_t t_us, vision::PoseSigma* sigma) const {
   if (sigma) *sigma = vision::PoseSigma{};
   if (odo_count_ == 0) return control::Pose2D();
@@ -100,6 +139,7 @@ void CognitionObject::onOdometry(const msg::Odometry& m) {
   odo_next_ = (odo_next_ + 1) % kOdoHistory;
   if (odo_count_ < kOdoHistory) ++odo_count_;
   if (m.body_height_mm > 0) kinematic_aimer_.setBody(m.body_height_mm, m.body_pitch_rad, m.body_roll_rad);
+  if (localiser_.active()) localiser_.onOdometry(control::Pose2D(m.x_mm, m.y_mm, m.theta_rad), m.distance_mm);
   if (pilot_) {
     pilot_->onOdometry(m);
     pilot_->tick(m.timestamp_us);
@@ -217,6 +257,8 @@ void CognitionObject::onLines(const msg::LineSet& m) {
     projector_->project(m, roles_, spec_.height_mm, &v);
   }
   if (walking) ++counters_.walking;
+  // Floor landmarks, from a settled head on still legs (as the box's views).
+  if (localiser_.active() && projector_ && head_known && !walking) localise(m);
   head_settled_ = head_known;
   merging_ = head_known && (!walking || gating_.walking_sigma_scale > 0);
   sigma_scale_ = walking ? gating_.walking_sigma_scale : 1.0f;

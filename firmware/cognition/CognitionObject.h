@@ -25,6 +25,7 @@
 
 #include "firmware/msg/all.h"
 #include "hal/object.h"
+#include "vision/landmarks.h"
 #include "vision/target_merge.h"
 #include "vision/target_project.h"
 #include "vision/target_aim.h"
@@ -47,6 +48,15 @@ class PilotSeam {
   virtual bool popHead(msg::HeadCommand* out) = 0;
   virtual bool popEvent(msg::PilotEvent* out) = 0;
   virtual bool busy() const = 0;   // a request is running (it owns the head)
+  // A landmark fix (vision/landmarks.h): the odometry frame in the map's
+  // world, 1-sigma position (mm) and heading (rad), time of the last seen line.
+  virtual void onLocalisation(const control::Pose2D& world_from_odom, float sigma_mm, float sigma_rad,
+                              std::uint64_t fix_us) {
+    (void)world_from_odom;
+    (void)sigma_mm;
+    (void)sigma_rad;
+    (void)fix_us;
+  }
   // The Pilot pushes the box: views now are not of a box standing still.
   virtual bool boxMoving() const { return false; }
   // Once per push stroke, when it ends: the box is expected at moved * model
@@ -76,6 +86,7 @@ struct CognitionCounters {
   std::uint32_t looks = 0;          // planned looks ended (the head settled there, or timed out)
   std::uint32_t look_timeouts = 0;  // looks ended because the head never settled at the angles
   std::uint32_t send_failures = 0;  // sends refused by an observer
+  std::uint32_t landmark_frames = 0;  // LineSets whose floor lines corrected the localiser
 };
 
 // How the object treats the head and the legs at a view's exposure.
@@ -115,6 +126,11 @@ class CognitionObject : public hal::Object {
   // the body pose from odometry.
   void setAimer(const vision::HeadAimer* a) { aimer_ = a; }
   void setPilot(PilotSeam* p) { pilot_ = p; }
+  // Floor landmarks (LANDMARK.CFG): segments of the map's colours are
+  // projected onto the floor and localise the robot; the Pilot gets each
+  // fix.  An empty map turns localisation off (the default).
+  void setLandmarks(const vision::LandmarkMap& map);
+  const vision::Localiser& localiser() const { return localiser_; }
   // View planning on/off (on by default); the Pilot owns the head while busy.
   void setPlanning(bool on) { planning_ = on; }
   // LineSets the head holds a planned look (settled at its angles) before
@@ -174,6 +190,13 @@ class CognitionObject : public hal::Object {
   const vision::HeadAimer* aimer_ = &kinematic_aimer_;
   PilotSeam* pilot_ = nullptr;
   vision::TargetTracker tracker_;
+  vision::Localiser localiser_;
+  // One role table per landmark colour (its class as the only role).
+  static constexpr int kMaxLandmarkColours = 4;
+  vision::RoleTable landmark_roles_[kMaxLandmarkColours] = {};
+  std::uint8_t landmark_colour_[kMaxLandmarkColours] = {};
+  int landmark_colours_ = 0;
+  void localise(const msg::LineSet& m);
   vision::ViewPlanner planner_;
   vision::ViewPlan plan_;
   vision::TargetEstimate view_;

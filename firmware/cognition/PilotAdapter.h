@@ -19,6 +19,10 @@ class PilotAdapter : public PilotSeam {
   void onOdometry(const msg::Odometry& o) override { pilot_.onOdometry(o); }
   void onTarget(const msg::TargetModel& m) override { pilot_.onTarget(m); }
   void onWaypointStatus(const msg::WaypointStatus& s) override { pilot_.onWaypointStatus(s); }
+  void onLocalisation(const control::Pose2D& world_from_odom, float sigma_mm, float sigma_rad,
+                      std::uint64_t fix_us) override {
+    pilot_.onLocalisation(world_from_odom, sigma_mm, sigma_rad, fix_us);
+  }
   void tick(std::uint64_t now_us) override { pilot_.tick(now_us); }
   bool popWaypoints(msg::WaypointQueue* out) override { return pilot_.popWaypoints(out); }
   bool popHead(msg::HeadCommand* out) override { return pilot_.popHead(out); }

@@ -96,10 +96,11 @@ TEST(Localiser, AFloorLineTakesOutTheWalksHeadingDrift) {
   const double sigma_before = loc.headingSigma();
   EXPECT_GT(sigma_before, 2.0 * kDeg);   // the walk made it uncertain
   EXPECT_NEAR(angleDiff(loc.robot().theta, truth.theta), -6.0 * kDeg, 1e-6);   // dead reckoning alone
-  // A piece of the y = 500 line ahead and to the left, in ten frames (the
-  // prior still pulls a little: a few tenths of a degree).
-  for (int k = 0; k < 10; ++k)
-    EXPECT_TRUE(loc.observe(seen(truth, 700.0 + 10 * k, 500.0, 1000.0 + 10 * k, 500.0), kOrange, odo, 1000));
+  // A piece of the y = 500 line ahead and to the left, in 40 frames (the
+  // estimate is never taken as surer than LocaliserParams::min_sigma_*, so
+  // each frame moves it part of the way).
+  for (int k = 0; k < 40; ++k)
+    EXPECT_TRUE(loc.observe(seen(truth, 700.0 + 5 * (k % 20), 500.0, 1000.0 + 5 * (k % 20), 500.0), kOrange, odo, 1000));
   EXPECT_NEAR(angleDiff(loc.robot().theta, truth.theta), 0.0, 0.6 * kDeg);
   EXPECT_NEAR(loc.robot().y, truth.y, 8.0);   // the offset from the line
   EXPECT_LT(loc.headingSigma(), 0.5 * sigma_before);
@@ -108,7 +109,7 @@ TEST(Localiser, AFloorLineTakesOutTheWalksHeadingDrift) {
   EXPECT_NEAR(angleDiff(w.theta, truth.theta), 0.0, 0.6 * kDeg);
   EXPECT_TRUE(loc.fresh(2000));
   EXPECT_FALSE(loc.fresh(1000 + loc.params().fresh_us + 1));
-  EXPECT_EQ(loc.counters().accepted, 10u);
+  EXPECT_EQ(loc.counters().accepted, 40u);
 }
 
 TEST(Localiser, TwoLinesAtRightAnglesFixThePosition) {
@@ -119,7 +120,7 @@ TEST(Localiser, TwoLinesAtRightAnglesFixThePosition) {
   // The robot truly stands 40 mm ahead and 30 mm right of where odometry starts it.
   const Pose2D truth(40.0, -30.0, 2.0 * kDeg), odo;
   loc.onOdometry(odo, 0.0);
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 20; ++k) {
     EXPECT_TRUE(loc.observe(seen(truth, 200.0, 500.0, 500.0, 500.0), kOrange, odo, 10));
     EXPECT_TRUE(loc.observe(seen(truth, 600.0, -100.0, 600.0, 200.0), kOrange, odo, 10));
   }

@@ -28,6 +28,8 @@ void usage(FILE* f) {
                "                seed) and print what it was and how it ended; --log records it for\n"
                "                `hakobu replay` (sim world only)\n"
                "  --trace       with --trial, sim: a line per Pilot change and per second on stderr\n"
+               "  --landmarks floor|none  sim: a grid of orange tape lines on the floor, given to the robot\n"
+               "                  as its landmark map (LANDMARK.CFG), or none (default none)\n"
                "  --walk-noise X  sim: scale the simulator's walk error (default 1; 0: exact odometry, to\n"
                "                tell planner failures from odometry drift)\n"
                "  --shadows     sim: the sun casts shadows (twice the render cost; off by default)\n"
@@ -128,6 +130,15 @@ int runEval(int argc, char** argv) {
       so.log_path = v;
     } else if (a == "--legged") {
       o.legged = true;
+    } else if (a == "--landmarks") {
+      const char* v = value("--landmarks");
+      if (!v) return 2;
+      const std::string l = v;
+      if (l != "floor" && l != "none") {
+        std::fprintf(stderr, "hakobu eval: --landmarks %s: expected floor or none\n", v);
+        return 2;
+      }
+      so.landmarks = l == "floor";
     } else if (a == "--walk-noise") {
       const char* v = value("--walk-noise");
       if (!v) return 2;

@@ -128,6 +128,16 @@ std::string makeMjcf(const WorldSpec& spec) {
       << num(4.0 * std::sin(a)) << " 0.6\" size=\"" << num(std::abs(std::sin(a)) * 4 + 0.05) << " "
       << num(std::abs(std::cos(a)) * 4 + 0.05) << " 0.6\" rgba=\"0.66 0.66 0.66 1\"/>\n";
   }
+  // Landmark tape on the floor: seen, not felt (the box slides over it).
+  for (std::size_t i = 0; i < spec.floor_tapes.size(); ++i) {
+    const FloorTape& t = spec.floor_tapes[i];
+    const double cx = 0.5 * (t.x1_mm + t.x2_mm), cy = 0.5 * (t.y1_mm + t.y2_mm);
+    const double len = std::hypot(t.x2_mm - t.x1_mm, t.y2_mm - t.y1_mm);
+    const double yaw = std::atan2(t.y2_mm - t.y1_mm, t.x2_mm - t.x1_mm);
+    x << "<geom name=\"floor_tape" << i << "\" class=\"visual\" type=\"box\" pos=\"" << num(cx * kM) << " "
+      << num(cy * kM) << " 0.0005\" euler=\"0 0 " << num(yaw) << "\" size=\"" << num(0.5 * len * kM) << " "
+      << num(0.5 * t.width_mm * kM) << " 0.0005\" rgba=\"" << rgba(tapeColour(t.colour)) << "\"/>\n";
+  }
   for (std::size_t i = 0; i < spec.markers.size(); ++i) {
     const Marker& m = spec.markers[i];
     x << "<geom name=\"marker" << i << "\" class=\"visual\" type=\"sphere\" pos=\"" << num(m.x_mm * kM) << " "

@@ -50,7 +50,7 @@ msg::PilotRequest defaultRequest() {
 Scenario parseScenario(const std::string& text, const std::string& source) {
   Json j = Json::parse(text, source);
   j.checkKeys({"name", "description", "duration_s", "box", "target", "robot", "camera", "odometry", "lighting",
-               "faults", "request", "drive", "locomotion"});
+               "faults", "request", "drive", "locomotion", "floor_tapes"});
   Scenario s;
   s.source = source;
   s.name = j.getString("name", s.name);
@@ -160,6 +160,27 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
     li.sun_intensity = l.get("sun", li.sun_intensity);
     li.ambient = l.get("ambient", li.ambient);
     li.shadows = l.getBool("shadows", li.shadows);
+  }
+  if (j.has("floor_tapes")) {
+    // Landmark tape lines on the floor: [{"colour":"orange","from_mm":[x,y],"to_mm":[x,y],"width_mm":20}]
+    for (const Json& t : j["floor_tapes"].array()) {
+      t.checkKeys({"colour", "from_mm", "to_mm", "width_mm"});
+      FloorTape f;
+      f.colour = t.getString("colour", f.colour);
+      tapeColour(f.colour);   // throws on an unknown name
+      const auto& a = t["from_mm"].array();
+      const auto& b = t["to_mm"].array();
+      if (a.size() != 2) t["from_mm"].fail("[x, y] in mm");
+      if (b.size() != 2) t["to_mm"].fail("[x, y] in mm");
+      f.x1_mm = a[0].number();
+      f.y1_mm = a[1].number();
+      f.x2_mm = b[0].number();
+      f.y2_mm = b[1].number();
+      f.width_mm = t.get("width_mm", f.width_mm);
+      if (!(f.width_mm > 0)) t["width_mm"].fail("must be positive");
+      if (std::hypot(f.x2_mm - f.x1_mm, f.y2_mm - f.y1_mm) < 100.0) t.fail("a floor tape shorter than 100 mm");
+      s.world.floor_tapes.push_back(f);
+    }
   }
   if (j.has("faults")) {
     for (const Json& f : j["faults"].array()) {

@@ -1,5 +1,7 @@
 #include "tools/sim/stack.h"
 
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -33,6 +35,32 @@ Stack::Stack(const StackOptions& o) : legged_walkcal_path_(o.legged_walkcal_path
   for (int i = 0; i < names_table.numClasses(); ++i) names[static_cast<std::size_t>(i)] = names_table.colorClass(i).name;
   if (!vision::bindRoles(spec, names.data(), names.size(), col.c_str(), &roles, &se)) throw std::runtime_error(se.text);
   cognition.setTarget(spec, roles);
+  if (!o.floor_tapes.empty()) {
+    // The map as a person would write it: LANDMARK.CFG text, parsed by the robot's reader.
+    std::string cfg = "# floor landmarks of the simulated scene\n";
+    char rec[160];
+    // In the robot's start frame (the odometry's origin, where the Pilot's
+    // requests are given): the map's world is the one the goals are in.
+    const double c = std::cos(o.robot_start.theta_rad), sn = std::sin(o.robot_start.theta_rad);
+    auto local = [&](double x, double y, double* lx, double* ly) {
+      const double dx = x - o.robot_start.x_mm, dy = y - o.robot_start.y_mm;
+      *lx = c * dx + sn * dy;
+      *ly = -sn * dx + c * dy;
+    };
+    for (const FloorTape& t : o.floor_tapes) {
+      double x1, y1, x2, y2;
+      local(t.x1_mm, t.y1_mm, &x1, &y1);
+      local(t.x2_mm, t.y2_mm, &x2, &y2);
+      std::snprintf(rec, sizeof rec, "line %s %.1f %.1f %.1f %.1f\n", t.colour.c_str(), x1, y1, x2, y2);
+      cfg += rec;
+    }
+    std::snprintf(rec, sizeof rec, "width %.1f\nstart 0 0 0\n", o.floor_tapes.front().width_mm);
+    cfg += rec;
+    if (!vision::parseLandmarkMap(cfg.data(), cfg.size(), "<scenario floor_tapes>", names.data(), names.size(),
+                                  &landmarks, &se))
+      throw std::runtime_error(se.text);
+    cognition.setLandmarks(landmarks);
+  }
   cognition.setProjector(&projector);
   cognition.setPilot(&pilot);
 }

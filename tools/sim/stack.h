@@ -9,11 +9,15 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "firmware/cognition/CognitionObject.h"
 #include "firmware/cognition/PilotAdapter.h"
 #include "firmware/locomotion/LocomotionObject.h"
 #include "firmware/vision/VisionObject.h"
+#include "tools/sim/world.h"
+#include "tools/sim/world_spec.h"
+#include "vision/landmarks.h"
 #include "vision/target_project.h"
 #include "vision/target_spec.h"
 
@@ -31,6 +35,13 @@ struct StackOptions {
   // to the Locomotion object (odometry through it, the walk compensated by
   // it) in place of the kinematic mode's walkcal fit.  Empty: none.
   std::string legged_walkcal_path;
+  // Floor landmarks the robot is told of (a scenario's floor_tapes, world
+  // frame) and where the robot starts in that frame: the cognition object
+  // gets them as a LANDMARK.CFG map in the robot's start frame (the
+  // odometry's origin, the frame of the Pilot's world goals).  Empty: no
+  // localisation.
+  std::vector<FloorTape> floor_tapes;
+  PlanePose robot_start;
 };
 
 std::string defaultTmPath();
@@ -51,6 +62,7 @@ class Stack {
   vision::CameraProjector projector;
   vision::TargetSpec spec{};
   vision::RoleTable roles{};
+  vision::LandmarkMap landmarks{};
 
  private:
   std::string legged_walkcal_path_;

@@ -45,6 +45,13 @@ struct Marker {   // a small world-fixed sphere (camera agreement tests)
   Rgb colour;
 };
 
+// A tape line on the floor (a landmark, vision/landmarks.h): world frame.
+struct FloorTape {
+  std::string colour = "orange";   // colour-class name (tapeColour)
+  double x1_mm = 0, y1_mm = 0, x2_mm = 0, y2_mm = 0;
+  double width_mm = 20;
+};
+
 struct Lighting {
   double sun_azimuth_rad = 0.6;    // direction the light comes from, world frame
   double sun_elevation_rad = 1.1;
@@ -65,6 +72,7 @@ struct WorldSpec {
   Rgb carpet{0.16, 0.28, 0.165};   // dark, muted like the real carpet; "green" in the real table
   Lighting light;
   std::vector<Marker> markers;
+  std::vector<FloorTape> floor_tapes;
   bool legged = false;            // free-floating body driven by leg actuators
   int render_width = 0, render_height = 0;   // offscreen buffer (set by the camera)
 };

@@ -468,6 +468,8 @@ bool runSimDemo(const SimDemoOptions& o, SimDemoResult* result, std::string* err
     // it is destroyed, so they must outlive it.
     sim::StackOptions sto;
     sto.target_spec_json = scenario.target_spec_json;
+    sto.floor_tapes = scenario.world.floor_tapes;
+    sto.robot_start = scenario.robot_start;
     sim::Stack stack(sto);
     // Our own scripted console, for the same reason (the simulation's own
     // one is destroyed before its runtime unbinds it).

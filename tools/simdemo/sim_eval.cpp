@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -41,10 +42,31 @@ bool simHasLeggedMode(std::string* why) {
   return true;   // tools/sim/legged.h: the walk engine's joint commands drive the legs
 }
 
+std::vector<sim::FloorTape> landmarkGrid() {
+  // Lines 500 mm apart both ways over the workspace (boxes within 200 mm of
+  // the origin, robots up to about 1.3 m from it): wherever the head looks
+  // at a box, some line crosses the view.
+  std::vector<sim::FloorTape> g;
+  for (int k = -2; k <= 2; ++k) {
+    sim::FloorTape t;
+    t.colour = "orange";
+    t.width_mm = 40;
+    t.x1_mm = t.x2_mm = 500.0 * k;
+    t.y1_mm = -1400;
+    t.y2_mm = 1400;
+    g.push_back(t);
+    std::swap(t.x1_mm, t.y1_mm);
+    std::swap(t.x2_mm, t.y2_mm);
+    g.push_back(t);
+  }
+  return g;
+}
+
 std::string simWorldName(const SimEvalOptions& o) {
-  char b[200];
-  std::snprintf(b, sizeof b, "MuJoCo simulator, %s mode, closed loop Vision -> Cognition (Pilot) -> Locomotion%s%s",
+  char b[240];
+  std::snprintf(b, sizeof b, "MuJoCo simulator, %s mode, closed loop Vision -> Cognition (Pilot) -> Locomotion%s%s%s",
                 o.legged ? "legged" : "kinematic", o.shadows ? ", shadows" : ", no shadows",
+                o.landmarks ? ", floor landmarks" : "",
                 o.walk_noise == 1.0 ? "" : (", walk noise x" + std::to_string(o.walk_noise).substr(0, 4)).c_str());
   return b;
 }
@@ -91,6 +113,15 @@ std::string trialScenarioJson(const eval::TrialSpec& spec, const SimEvalOptions&
     add(f);
   }
   if (!faults.empty()) j << ",\"faults\":[" << faults << "]";
+  if (o.landmarks) {
+    j << ",\"floor_tapes\":[";
+    const std::vector<sim::FloorTape> g = landmarkGrid();
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      j << (i ? "," : "") << "{\"colour\":\"" << g[i].colour << "\",\"from_mm\":[" << g[i].x1_mm << "," << g[i].y1_mm
+        << "],\"to_mm\":[" << g[i].x2_mm << "," << g[i].y2_mm << "],\"width_mm\":" << g[i].width_mm << "}";
+    }
+    j << "]";
+  }
   j << "}";
   return j.str();
 }
@@ -131,6 +162,8 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
   // Objects and console outlive the simulation (its runtime unbinds them).
   sim::StackOptions sto;
   sto.target_spec_json = sc.target_spec_json;
+  sto.floor_tapes = sc.world.floor_tapes;
+  sto.robot_start = sc.robot_start;
   sim::Stack stack(sto);
   sim::ScriptedConsole console;
   sim::Simulation s(sc, so);
@@ -226,6 +259,30 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
                      std::hypot(rel.x, rel.y), lv.present ? "yes" : "no ",
                      std::hypot(view.x - rel.x, view.y - rel.y), control::angleDiff(view.theta, rel.theta) * 57.2958,
                      std::hypot(view.x, view.y) - std::hypot(rel.x, rel.y));
+        const vision::Localiser& loc = stack.cognition.localiser();
+        if (loc.active()) {
+          // The localiser's robot against the truth (its world is the start frame).
+          const control::Pose2D lr = loc.robot();
+          const Pose lw = w.robot * Pose(lr.x, lr.y, lr.theta);
+          std::fprintf(o.trace, "    loc off %3.0f mm %5.1f deg sd %3.0f mm %4.1f deg | segments %u accepted %u rejected %u\n",
+                       std::hypot(lw.x - r.x, lw.y - r.y), control::angleDiff(lw.theta, r.theta) * 57.2958,
+                       loc.positionSigma(), loc.headingSigma() * 57.2958, loc.counters().segments,
+                       loc.counters().accepted, loc.counters().rejected);
+          const vision::LandmarkObservation& lo = loc.lastObservation();
+          if (lo.line >= 0 && std::getenv("HAKOBU_LOC_DEBUG")) {
+            // The last merged segment through the true robot pose: how far off the map line it lies.
+            const vision::FloorLine& L = loc.map().line[lo.line];
+            const Pose tr = w.robot.inverse() * r;
+            const Eigen::Vector2d la(L.a.x, L.a.y), lb(L.b.x, L.b.y);
+            const Eigen::Vector2d u = (lb - la).normalized(), n(-u.y(), u.x());
+            const Eigen::Vector2d qa = tr.transform(Eigen::Vector2d(lo.seg.a.x, lo.seg.a.y));
+            const Eigen::Vector2d qb = tr.transform(Eigen::Vector2d(lo.seg.b.x, lo.seg.b.y));
+            std::fprintf(o.trace, "    last seg line %d d2 %.1f ends at %4.0f/%4.0f mm (sd %2.0f/%2.0f): off the line truly %+4.0f %+4.0f, believed %+4.0f %+4.0f\n",
+                         lo.line, lo.d2, std::hypot(lo.seg.a.x, lo.seg.a.y), std::hypot(lo.seg.b.x, lo.seg.b.y),
+                         lo.seg.sigma_a_mm, lo.seg.sigma_b_mm, (qa - la).dot(n), (qb - la).dot(n), lo.offset_a_mm,
+                         lo.offset_b_mm);
+          }
+        }
       }
     }
     max_tilt = std::max(max_tilt, s.world().boxTilt());

@@ -28,6 +28,9 @@ struct SimEvalOptions {
   double supersample = 1.25;  // render resolution relative to 208x160
   bool legged = false;        // the simulator's legged mode (when it exists)
   double walk_noise = 1.0;    // multiplies each trial's walk-error scale (0: odometry exact; for diagnosis)
+  // Floor landmarks: a grid of orange tape lines on the floor (500 mm apart,
+  // 40 mm wide) that the robot is given as its LANDMARK.CFG map.
+  bool landmarks = false;
   bool render = true;         // false: no camera frames (Vision sees nothing; for tests of the harness)
   std::string log_path;       // empty: no log; else the trial's log (for `hakobu replay`)
   int log_frames_every = 3;   // camera frames kept in the log
@@ -43,6 +46,8 @@ sim::Scenario trialScenario(const eval::TrialSpec& spec, const SimEvalOptions& o
 eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, const SimEvalOptions& o);
 eval::TrialRunner simTrialRunner(const SimEvalOptions& o);
 std::string simWorldName(const SimEvalOptions& o);
+// The eval's floor landmark grid (world frame).
+std::vector<sim::FloorTape> landmarkGrid();
 // Does this build's simulator have a legged mode?  (False + why when not.)
 bool simHasLeggedMode(std::string* why);
 
