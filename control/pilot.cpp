@@ -721,11 +721,30 @@ void Pilot::decide(std::uint64_t now) {
     world_from_odom_ = box_world_ * box_.pose.inverse();
   }
   if (landmarkFixUsable(now)) {
-    // The floor landmarks place the odometry frame in the world: the box is
-    // where this model puts it through that, whatever the odometry did
-    // through the strokes before.
-    world_from_odom_ = fix_.world_from_odom;
-    box_world_ = world_from_odom_ * box_.pose;
+    // The floor landmarks place the odometry frame in the world.  PushToPose
+    // takes the fix as it is: its goal is in that world.  A push by a
+    // distance is measured from where the box stood, so one fix's error
+    // would be in both ends: its heading comes from the landmarks, and over
+    // a stroke its position moves by what the landmarks saw the odometry's
+    // error do (the robot is back where the stroke began, so the floor
+    // lines are seen as before and their projection errors cancel).
+    if (req_.kind == msg::PilotRequest::kPushToPose) {
+      world_from_odom_ = fix_.world_from_odom;
+      box_world_ = world_from_odom_ * box_.pose;
+    } else {
+      if (stroke_.valid && fix_decided_.valid) {
+        const Pose moved = fix_decided_.chain * (fix_decided_.fix.inverse() * fix_.world_from_odom) * box_.pose;
+        box_world_.x = moved.x;
+        box_world_.y = moved.y;
+      }
+      box_world_.theta = normalizeAngle(fix_.world_from_odom.theta + box_.pose.theta);
+      world_from_odom_ = box_world_ * box_.pose.inverse();
+    }
+    fix_decided_.valid = true;
+    fix_decided_.fix = fix_.world_from_odom;
+    fix_decided_.chain = world_from_odom_;
+  } else {
+    fix_decided_.valid = false;
   }
   remeasure_ = false;
   rel_robot_ = box_.pose.inverse() * robotPose();

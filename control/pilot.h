@@ -324,6 +324,13 @@ class Pilot {
     double distance_mm = 0.0, theta_rad = 0.0;   // the odometry when it came
   };
   LandmarkFix fix_;
+  // The last decision, if it had a usable fix: the fix and the world it
+  // left (a stroke's end is measured against them).
+  struct FixAtDecision {
+    bool valid = false;
+    pilot::Pose fix, chain;
+  };
+  FixAtDecision fix_decided_;
   bool landmarkFixUsable(std::uint64_t now) const;
   pilot::Pose box_world_;         // the box in the corrected world
   bool have_anchor_ = false;
