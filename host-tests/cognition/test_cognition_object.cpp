@@ -186,3 +186,86 @@ TEST(CognitionObject, UnprojectedLinesStillGiveAnEmptyModel) {
   EXPECT_EQ(targets.got[0].present, 0);
   EXPECT_EQ(o.counters().unprojected, 1u);
 }
+
+namespace {
+
+// Floor tape seen from the robot's true pose: the map's orange line y = 400
+// (world) in the ego frame, for the landmark role table (orange as its one
+// role); nothing for the box's roles.
+struct FloorProjector : vision::LineProjector {
+  control::Pose2D truth;
+  int calls_on_floor = 0;
+  int project(const msg::LineSet&, const vision::RoleTable& roles, float top_mm,
+              vision::PlaneView* out) const override {
+    *out = vision::PlaneView{};
+    if (roles.of(4) != vision::LineRole::kFront || top_mm != 0.0f) return 0;
+    const Eigen::Vector2d a = truth.inverseTransform({300.0, 400.0}), b = truth.inverseTransform({650.0, 400.0});
+    vision::PlaneLine l;
+    l.a = {static_cast<float>(a.x()), static_cast<float>(a.y())};
+    l.b = {static_cast<float>(b.x()), static_cast<float>(b.y())};
+    l.sigma_a_mm = l.sigma_b_mm = 4.0f;
+    out->add(vision::LineRole::kFront, l);
+    const_cast<FloorProjector*>(this)->calls_on_floor++;
+    return 1;
+  }
+};
+
+struct FixRecorder : cognition::PilotSeam {
+  int fixes = 0;
+  control::Pose2D last;
+  bool request(const msg::PilotRequest&, std::uint64_t) override { return true; }
+  void stop(std::uint64_t) override {}
+  void onOdometry(const msg::Odometry&) override {}
+  void onTarget(const msg::TargetModel&) override {}
+  void onWaypointStatus(const msg::WaypointStatus&) override {}
+  void onLocalisation(const control::Pose2D& w, float, float, std::uint64_t) override {
+    ++fixes;
+    last = w;
+  }
+  void tick(std::uint64_t) override {}
+  bool popWaypoints(msg::WaypointQueue*) override { return false; }
+  bool popHead(msg::HeadCommand*) override { return false; }
+  bool popEvent(msg::PilotEvent*) override { return false; }
+  bool busy() const override { return false; }
+};
+
+}  // namespace
+
+TEST(CognitionObject, FloorLinesOfTheLandmarkMapCorrectTheOdometrysHeading) {
+  CognitionObject o;
+  o.setTarget(test::defaultSpec(), roles());
+  FloorProjector proj;
+  proj.truth = control::Pose2D(0.0, 0.0, 0.0);
+  o.setProjector(&proj);
+  FixRecorder pilot;
+  o.setPilot(&pilot);
+  const char* names[] = {"unclassified", "unsaturated", "green", "yellow", "orange", "pink", "blue"};
+  vision::LandmarkMap map;
+  vision::SpecError err;
+  const std::string cfg = "line orange -1000 400 1000 400\nline orange 900 -1000 900 1000\n";
+  ASSERT_TRUE(vision::parseLandmarkMap(cfg.data(), cfg.size(), "LANDMARK.CFG", names, 7, &map, &err)) << err.text;
+  o.setLandmarks(map);
+  // The robot stands at the map's origin; its odometry says it is turned 4 deg.
+  const float drift = 4.0f * 3.14159265f / 180.0f;
+  msg::Odometry odo{};
+  odo.theta_rad = drift;
+  msg::LineSet l{};
+  for (int frame = 0; frame < 80; ++frame) {
+    odo.timestamp_us = l.timestamp_us = 33367ull * frame;
+    l.frame_number = frame;
+    observer(o, "Odometry").deliver(&odo);
+    observer(o, "Lines").deliver(&l);
+  }
+  EXPECT_EQ(proj.calls_on_floor, 80);
+  EXPECT_EQ(o.counters().landmark_frames, 80u);
+  EXPECT_NEAR(o.localiser().robot().theta, 0.0, 0.5 * 3.14159265 / 180.0);
+  ASSERT_EQ(pilot.fixes, 80);
+  // The Pilot's fix takes the odometry's 4 deg out again.
+  EXPECT_NEAR(vision::normalizeAngle(static_cast<float>(pilot.last.theta) + drift), 0.0f, 0.5f * 3.14159265f / 180.0f);
+  // Views while the legs move are not used.
+  msg::LineSet walking = l;
+  walking.leg_urad[0] = 100000;
+  walking.timestamp_us += 33367;
+  observer(o, "Lines").deliver(&walking);
+  EXPECT_EQ(o.counters().landmark_frames, 80u);
+}

@@ -66,6 +66,15 @@ struct ExactWorld {
   // are turned 2-3 deg, the same way for a while.
   double far_from_mm = -1.0, far_heading_rad = 0.0;
   int touches = 0;            // waypoints that ended with the footprint on the box
+  // Odometry that drifts: each push stroke adds odo_turn_per_push_mm per mm
+  // pushed to the odometry's heading (the walk turns the chest and the box
+  // with it while odometry counts a straight walk; here the truth walks
+  // straight and the error is all the odometry's).  odom_from_world: the
+  // frame the odometry and the box's model are in.  With give_fix, a floor
+  // landmark fix tells the Pilot that frame exactly while the robot stands.
+  double odo_turn_per_push_mm = 0.0;
+  Pose odom_from_world;
+  bool give_fix = false;
   // A pushed box also turns: by push_turn_rad_per_mm per mm pushed whatever
   // the contact (uneven friction under it), and, with push_model_turns, as
   // the pushing model predicts for where the chest meets the face.  The
@@ -123,6 +132,10 @@ struct ExactWorld {
           max_push_offset_mm = std::max(max_push_offset_mm, std::fabs(prim.offset_mm));
           double turn = push_turn_rad_per_mm * push;
           if (push_model_turns) turn += pilot::predictPush(box, prim, fp).dtheta * push;
+          if (odo_turn_per_push_mm != 0.0) {
+            const Pose believed = odom_from_world * robot;
+            odom_from_world = believed * Pose(0.0, 0.0, odo_turn_per_push_mm * push) * robot.inverse();
+          }
           if (stuck) step = Pose(gap, 0.0, 0.0);
           else box.pose = Pose(box.pose.x + push * std::cos(robot.theta), box.pose.y + push * std::sin(robot.theta),
                                normalizeAngle(box.pose.theta + turn));
@@ -156,7 +169,8 @@ struct ExactWorld {
         nudge_after_s = -1.0;
       }
       if (queue_state == msg::WaypointStatus::kRunning && now >= busy_until) queue_state = msg::WaypointStatus::kDone;
-      testing::feedOdometryAndStatus(p, now, robot, distance, queue_id, queue_state);
+      testing::feedOdometryAndStatus(p, now, odom_from_world * robot, distance, queue_id, queue_state);
+      if (give_fix && queue_state != msg::WaypointStatus::kRunning) p.onLocalisation(odom_from_world.inverse(), 5.0, 0.005, now);
       if (visible && now % 256000 == 0) {
         const bool merged = !(blind_after_contact && pushed);
         if (merged) {
@@ -175,6 +189,7 @@ struct ExactWorld {
           const Vec2 c = b.pose.transform(odd_shift);
           b.pose = Pose(c.x(), c.y(), b.pose.theta);
         }
+        b.pose = odom_from_world * b.pose;
         m.x_mm = static_cast<float>(b.pose.x);
         m.y_mm = static_cast<float>(b.pose.y);
         const bool flipped = flip_after_s >= 0.0 && now > flip_after_s * 1e6;
@@ -401,6 +416,38 @@ TEST(PilotMachine, PushTargetPushesTheRequestedDistanceAndStops) {
   const Vec2 d = start.pose.inverseTransform(Vec2(w.box.pose.x, w.box.pose.y));
   EXPECT_GT(d.x(), 380.0);
   EXPECT_LT(std::fabs(d.y()), 10.0);
+}
+
+// The odometry's heading drifts while the robot pushes: 3 deg per 100 mm.
+// From the box alone the Pilot cannot tell (the box moves with the chest):
+// its belief of the box's heading rides on the odometry from stroke to
+// stroke, and it turns the box "back" with off-centre pushes.  A floor
+// landmark fix gives the heading whatever the box did.
+double pushWithDriftingOdometry(bool give_fix, double* moved_mm) {
+  ExactWorld w = frontOfBox();
+  w.odo_turn_per_push_mm = 3.0 * 3.14159265 / 180.0 / 100.0;
+  w.push_model_turns = true;   // pushes off the centre line turn the box
+  w.give_fix = give_fix;
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 8);
+  r.push_angle_rad = 0.0f;
+  r.push_distance_mm = 400.0f;
+  r.max_walk_mm = 150.0f;   // three strokes at least
+  const Box start = w.box;
+  EXPECT_EQ(w.run(p, 400.0, &r), 1);
+  EXPECT_GE(w.push_queues, 3);
+  *moved_mm = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
+  return angleDiff(w.box.pose.theta, start.pose.theta);
+}
+
+TEST(PilotMachine, AFloorLandmarkFixKeepsAPushedBoxsHeadingWhenTheOdometryTurns) {
+  double moved = 0.0;
+  const double with_fix = pushWithDriftingOdometry(true, &moved);
+  EXPECT_LT(std::fabs(with_fix), 1.5 * 3.14159265 / 180.0) << with_fix * 57.3 << " deg";
+  EXPECT_NEAR(moved, 400.0, 25.0);
+  // Without the fix the odometry's turn ends up in the box.
+  const double without = pushWithDriftingOdometry(false, &moved);
+  EXPECT_GT(std::fabs(without), 3.0 * 3.14159265 / 180.0) << without * 57.3 << " deg";
 }
 
 TEST(PilotMachine, EachStrokeTellsTheTrackerWhereThePushingModelExpectsTheBox) {

@@ -136,3 +136,28 @@ TEST(Simulation, SameSeedSameLog) {
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
 }
+
+TEST(Scenario, FloorTapesAreReadAndBadOnesRefusedByName) {
+  const Scenario s = parseScenario(
+      R"({"floor_tapes": [{"colour": "orange", "from_mm": [-500, 200], "to_mm": [500, 200], "width_mm": 40}]})", "t");
+  ASSERT_EQ(s.world.floor_tapes.size(), 1u);
+  EXPECT_EQ(s.world.floor_tapes[0].colour, "orange");
+  EXPECT_DOUBLE_EQ(s.world.floor_tapes[0].x1_mm, -500);
+  EXPECT_DOUBLE_EQ(s.world.floor_tapes[0].y2_mm, 200);
+  EXPECT_DOUBLE_EQ(s.world.floor_tapes[0].width_mm, 40);
+  auto refused = [](const char* json) {
+    try {
+      parseScenario(json, "floor.json");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refused(R"({"floor_tapes": [{"colour": "purple", "from_mm": [0, 0], "to_mm": [500, 0]}]})").find("purple"),
+            std::string::npos);
+  EXPECT_NE(refused(R"({"floor_tapes": [{"from_mm": [0, 0], "to_mm": [50, 0]}]})").find("shorter than 100 mm"),
+            std::string::npos);
+  EXPECT_NE(refused(R"({"floor_tapes": [{"from_mm": [0, 0, 0], "to_mm": [500, 0]}]})").find("from_mm"), std::string::npos);
+  EXPECT_NE(refused(R"({"floor_tapes": [{"from_mm": [0, 0], "to_mm": [500, 0], "widht_mm": 3}]})").find("widht_mm"),
+            std::string::npos);
+}
