@@ -159,6 +159,7 @@ bool loadLandmarkMap(const char* path, const char* const* names, std::size_t num
 void Localiser::setMap(const LandmarkMap& map, double sigma_mm, double sigma_rad) {
   map_ = map;
   counters_ = {};
+  rejects_in_row_ = 0;
   have_odom_ = false;
   have_fix_ = false;
   reset(map.start, Pose2D(), sigma_mm, sigma_rad);
@@ -282,8 +283,16 @@ bool Localiser::observe(const PlaneLine& seg, std::uint8_t colour, const Pose2D&
   }
   if (best < 0) {
     ++counters_.rejected;
+    if (++rejects_in_row_ >= p_.lost_after_rejects) {
+      rejects_in_row_ = 0;
+      ++counters_.widened;
+      P_[0][0] += p_.lost_sigma_mm * p_.lost_sigma_mm;
+      P_[1][1] += p_.lost_sigma_mm * p_.lost_sigma_mm;
+      P_[2][2] += p_.lost_sigma_rad * p_.lost_sigma_rad;
+    }
     return false;
   }
+  rejects_in_row_ = 0;
   last_.seg = seg;
   last_.odom_from_ego = odom_from_ego;
   last_.line = best;

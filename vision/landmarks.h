@@ -84,6 +84,12 @@ struct LocaliserParams {
   double max_angle_rad = 0.35;     // a segment this far from a line's direction is not it
   double along_margin_mm = 150.0;  // how far past a line's ends a segment may lie
   double gate_chi2 = 13.8;         // 2 dof, 0.999
+  // After this many segments in a row that no map line explains, the
+  // estimate is taken as lost by that much more (a slip, a kick: the robot
+  // is not where odometry carried it) so that the lines can catch it again.
+  int lost_after_rejects = 12;
+  double lost_sigma_mm = 50.0;
+  double lost_sigma_rad = 0.1;
   // A fix counts as current this long after the last accepted segment (us).
   std::uint64_t fresh_us = 6000000;
 };
@@ -94,6 +100,7 @@ struct LocaliserCounters {
   std::uint32_t rejected = 0;   // no map line within the gate
   std::uint32_t short_ = 0;     // too short to use
   std::uint32_t far = 0;        // an end beyond max_range_mm
+  std::uint32_t widened = 0;    // times lost_after_rejects widened the estimate
 };
 
 // The latest segment the localiser merged: what was seen and what it matched.
@@ -150,6 +157,7 @@ class Localiser {
   std::uint64_t last_fix_us_ = 0;
   LocaliserCounters counters_;
   LandmarkObservation last_;
+  int rejects_in_row_ = 0;
 };
 
 }  // namespace hakobu::vision

@@ -163,3 +163,18 @@ TEST(Localiser, AViewTakenBeforeTheLatestOdometryIsPlacedWhereTheRobotWasThen) {
   EXPECT_NEAR(loc.robot().theta, 20.0 * kDeg, 0.3 * kDeg);
   EXPECT_NEAR(loc.robot().x, 0.0, 3.0);
 }
+
+TEST(Localiser, LinesItKeepsRefusingWidenItUntilTheyCatchItAgain) {
+  // A slip: the robot truly stands 120 mm and 8 deg from where odometry says.
+  Localiser loc;
+  loc.setMap(cross(), 10.0, 0.01);
+  const Pose2D odo, truth(0.0, 120.0, 8.0 * kDeg);
+  loc.onOdometry(odo, 0.0);
+  int accepted = 0;
+  for (int k = 0; k < 200; ++k)
+    accepted += loc.observe(seen(truth, 150.0 + (k % 10) * 10, 500.0, 500.0 + (k % 10) * 10, 500.0), kOrange, odo, 10) ? 1 : 0;
+  EXPECT_GE(loc.counters().widened, 1u);
+  EXPECT_GT(accepted, 100);
+  EXPECT_NEAR(angleDiff(loc.robot().theta, truth.theta), 0.0, 1.0 * kDeg);
+  EXPECT_NEAR(loc.robot().y, truth.y, 15.0);
+}
