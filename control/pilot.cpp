@@ -722,23 +722,20 @@ void Pilot::decide(std::uint64_t now) {
   }
   if (landmarkFixUsable(now)) {
     // The floor landmarks place the odometry frame in the world.  PushToPose
-    // takes the fix as it is: its goal is in that world.  A push by a
-    // distance is measured from where the box stood, so one fix's error
-    // would be in both ends: its heading comes from the landmarks, and over
-    // a stroke its position moves by what the landmarks saw the odometry's
-    // error do (the robot is back where the stroke began, so the floor
-    // lines are seen as before and their projection errors cancel).
+    // takes the fix as it is: its goal is in that world.  A push is measured
+    // from where the box stood when it began, in the world the box then
+    // gave (an absolute fix's heading differs from it by the first model's
+    // error, MuJoCo push trial 6, seed 2: 12 deg), so over a stroke the box
+    // moves by what the landmarks saw the odometry's error do: the robot is
+    // back where the stroke began, the floor lines are seen as before and
+    // their projection errors cancel.
     if (req_.kind == msg::PilotRequest::kPushToPose) {
       world_from_odom_ = fix_.world_from_odom;
       box_world_ = world_from_odom_ * box_.pose;
-    } else {
-      if (stroke_.valid && fix_decided_.valid) {
-        const Pose moved = fix_decided_.chain * (fix_decided_.fix.inverse() * fix_.world_from_odom) * box_.pose;
-        box_world_.x = moved.x;
-        box_world_.y = moved.y;
-      }
-      box_world_.theta = normalizeAngle(fix_.world_from_odom.theta + box_.pose.theta);
-      world_from_odom_ = box_world_ * box_.pose.inverse();
+    } else if (stroke_.valid && fix_decided_.valid && tune_.landmark_stroke_position) {
+      world_from_odom_ = fix_decided_.chain * (fix_decided_.fix.inverse() * fix_.world_from_odom);
+      box_world_ = world_from_odom_ * box_.pose;
+      relink_.world_from_odom = world_from_odom_;   // a nearer model re-measures from this
     }
     fix_decided_.valid = true;
     fix_decided_.fix = fix_.world_from_odom;

@@ -136,6 +136,10 @@ struct PilotTuning {
   std::uint64_t landmark_fresh_us = 3000000;
   double landmark_sigma_mm = 30.0;
   double landmark_sigma_rad = 0.025;
+  // PushTarget: over a stroke, the box's world pose moves by what the fix
+  // saw the odometry do (false: it rides on the odometry as without
+  // landmarks).
+  bool landmark_stroke_position = true;
 };
 
 // What a pushing stroke is expected to have done to the box, in the

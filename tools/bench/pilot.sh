@@ -6,7 +6,7 @@
 # and build/bench/pilot-SUITE/ (report.md, trajectories.png, errors.png).
 # The full runs quoted in issue 8 use --trials 200 (see README).
 # Usage: tools/bench/pilot.sh BUILD_DIR MIPS_DIR
-#   PILOT_BENCH_TRIALS   MuJoCo trials per suite (default 10: about 2.5 min CPU in all; pushto trials cost most)
+#   PILOT_BENCH_TRIALS   MuJoCo trials per suite (default 10: about 3.5 min CPU in all; pushto trials cost most)
 #   PILOT_BENCH_PLAN     plan-world trials per suite (default 50; 0: skip)
 #   PILOT_BENCH_JOBS     worker processes (default 2)
 set -uo pipefail
@@ -34,6 +34,17 @@ for suite in goto push pushto faults; do
   awk -v a="$start" -v b="$end" -v n="$TRIALS" 'BEGIN { printf "wall: %.1f s for %d trials\n", b - a, n }'
   json="$json$sep$(cat "build/bench/pilot-$suite/result.json")"
   sep=","
+done
+# The same push and pushto trials with floor landmarks (a 500 mm grid of
+# orange tape the robot is given as its map): against the rows above.
+for suite in push pushto; do
+  echo "--- hakobu eval --suite $suite --trials $TRIALS --seed 1 --jobs $JOBS --landmarks floor (MuJoCo, kinematic)"
+  if ! "$bin" eval --suite "$suite" --trials "$TRIALS" --seed 1 --jobs "$JOBS" --landmarks floor \
+       --report "build/bench/pilot-$suite-landmarks" </dev/null; then
+    status=1
+    continue
+  fi
+  json="$json$sep$(sed 's/^{/{"landmarks":"floor",/' "build/bench/pilot-$suite-landmarks/result.json")"
 done
 echo "$json]" > build/bench/pilot.json
 if [ "$PLAN" -gt 0 ]; then

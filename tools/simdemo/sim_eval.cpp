@@ -269,7 +269,7 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
                        loc.positionSigma(), loc.headingSigma() * 57.2958, loc.counters().segments,
                        loc.counters().accepted, loc.counters().rejected);
           const vision::LandmarkObservation& lo = loc.lastObservation();
-          if (lo.line >= 0 && std::getenv("HAKOBU_LOC_DEBUG")) {
+          if (lo.line >= 0) {
             // The last merged segment through the true robot pose: how far off the map line it lies.
             const vision::FloorLine& L = loc.map().line[lo.line];
             const Pose tr = w.robot.inverse() * r;
