@@ -136,23 +136,9 @@ bool parseLandmarkMap(const char* text, std::size_t len, const char* file, const
 
 bool loadLandmarkMap(const char* path, const char* const* names, std::size_t num_names, LandmarkMap* out,
                      SpecError* err) {
-  std::FILE* fp = std::fopen(path, "rb");
-  if (!fp) {
-    fail(err, "%s: cannot open the landmark map", path);
-    return false;
-  }
   char buf[4097];
-  const std::size_t n = std::fread(buf, 1, sizeof buf, fp);
-  const bool read_error = std::ferror(fp) != 0;
-  std::fclose(fp);
-  if (read_error) {
-    fail(err, "%s: read error", path);
-    return false;
-  }
-  if (n == sizeof buf) {
-    fail(err, "%s: larger than 4096 bytes: not a landmark map", path);
-    return false;
-  }
+  std::size_t n = 0;
+  if (!readConfigFile(path, "landmark map", buf, sizeof buf, &n, err)) return false;
   return parseLandmarkMap(buf, n, path, names, num_names, out, err);
 }
 

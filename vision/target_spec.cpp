@@ -310,24 +310,31 @@ bool parseTargetSpec(const char* text, std::size_t len, const char* file, Target
   return true;
 }
 
-bool loadTargetSpec(const char* path, TargetSpec* out, SpecError* err) {
+bool readConfigFile(const char* path, const char* what, char* buf, std::size_t cap, std::size_t* n,
+                    SpecError* err) {
   std::FILE* f = std::fopen(path, "rb");
   if (!f) {
-    fail(err, "%s: cannot open the target spec", path);
+    fail(err, "%s: cannot open the %s", path, what);
     return false;
   }
-  char buf[4097];
-  const std::size_t n = std::fread(buf, 1, sizeof buf, f);
+  *n = std::fread(buf, 1, cap, f);
   const bool read_error = std::ferror(f) != 0;
   std::fclose(f);
   if (read_error) {
     fail(err, "%s: read error", path);
     return false;
   }
-  if (n == sizeof buf) {
-    fail(err, "%s: larger than 4096 bytes: not a target spec", path);
+  if (*n == cap) {
+    fail(err, "%s: larger than %zu bytes: not a %s", path, cap - 1, what);
     return false;
   }
+  return true;
+}
+
+bool loadTargetSpec(const char* path, TargetSpec* out, SpecError* err) {
+  char buf[4097];
+  std::size_t n = 0;
+  if (!readConfigFile(path, "target spec", buf, sizeof buf, &n, err)) return false;
   return parseTargetSpec(buf, n, path, out, err);
 }
 

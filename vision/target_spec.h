@@ -53,6 +53,12 @@ struct SpecError {
 bool parseTargetSpec(const char* text, std::size_t len, const char* file, TargetSpec* out,
                      SpecError* err);
 
+// Reads a small configuration file whole into buf (at most cap - 1 bytes;
+// *n: its length).  Errors name the file and, for one too large or not
+// there, `what` it should have been.
+bool readConfigFile(const char* path, const char* what, char* buf, std::size_t cap, std::size_t* n,
+                    SpecError* err);
+
 // Reads and parses the spec file at `path` (at most 4 KB).
 bool loadTargetSpec(const char* path, TargetSpec* out, SpecError* err);
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -177,4 +178,20 @@ TEST(Localiser, LinesItKeepsRefusingWidenItUntilTheyCatchItAgain) {
   EXPECT_GT(accepted, 100);
   EXPECT_NEAR(angleDiff(loc.robot().theta, truth.theta), 0.0, 1.0 * kDeg);
   EXPECT_NEAR(loc.robot().y, truth.y, 15.0);
+}
+
+TEST(LandmarkMap, LoadsFromAFileAndNamesAMissingOne) {
+  const std::string path = ::testing::TempDir() + "LANDMARK.CFG";
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fputs("line orange 0 -500 0 500\nwidth 40\n", f);
+  std::fclose(f);
+  LandmarkMap m;
+  SpecError e;
+  ASSERT_TRUE(loadLandmarkMap(path.c_str(), kNames, kNumNames, &m, &e)) << e.text;
+  EXPECT_EQ(m.count, 1u);
+  EXPECT_FLOAT_EQ(m.tape_width_mm, 40);
+  EXPECT_FALSE(loadLandmarkMap("/nonexistent/LANDMARK.CFG", kNames, kNumNames, &m, &e));
+  EXPECT_NE(std::strstr(e.text, "/nonexistent/LANDMARK.CFG: cannot open the landmark map"), nullptr) << e.text;
+  std::remove(path.c_str());
 }
