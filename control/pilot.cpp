@@ -732,7 +732,7 @@ void Pilot::decide(std::uint64_t now) {
     if (req_.kind == msg::PilotRequest::kPushToPose) {
       world_from_odom_ = fix_.world_from_odom;
       box_world_ = world_from_odom_ * box_.pose;
-    } else if (stroke_.valid && fix_decided_.valid && tune_.landmark_stroke_position) {
+    } else if (stroke_.valid && fix_decided_.valid) {
       world_from_odom_ = fix_decided_.chain * (fix_decided_.fix.inverse() * fix_.world_from_odom);
       box_world_ = world_from_odom_ * box_.pose;
       relink_.world_from_odom = world_from_odom_;   // a nearer model re-measures from this

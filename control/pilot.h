@@ -136,10 +136,6 @@ struct PilotTuning {
   std::uint64_t landmark_fresh_us = 3000000;
   double landmark_sigma_mm = 30.0;
   double landmark_sigma_rad = 0.025;
-  // PushTarget: over a stroke, the box's world pose moves by what the fix
-  // saw the odometry do (false: it rides on the odometry as without
-  // landmarks).
-  bool landmark_stroke_position = true;
 };
 
 // What a pushing stroke is expected to have done to the box, in the
@@ -172,9 +168,9 @@ class Pilot {
   // A landmark fix (vision/landmarks.h, cognition's Localiser): the odometry
   // frame in the world of the floor landmarks' map, its 1-sigma position
   // (mm) and heading (rad), and when the last floor line was seen (us).
-  // While a fix is current and sure (PilotTuning landmark_*), the Pilot's
-  // world is the map's: the box's world pose is the fix through the model,
-  // and no odometry is carried through push strokes.
+  // While a fix is current and sure (PilotTuning landmark_*), PushToPose's
+  // world is the map's, and a push stroke moves the box's world pose by what
+  // the fixes before and after it saw the odometry do (see decide()).
   void onLocalisation(const pilot::Pose& world_from_odom, double sigma_mm, double sigma_rad, std::uint64_t fix_us);
   void tick(std::uint64_t now_us);
 

@@ -75,7 +75,7 @@ void CognitionObject::setLandmarks(const vision::LandmarkMap& map) {
     t.role[c] = vision::LineRole::kFront;
     t.colour[0] = static_cast<std::uint8_t>(c);
     t.colour[1] = t.colour[2] = 0;
-    landmark_colour_[landmark_colours_++] = static_cast<std::uint8_t>(c);
+    ++landmark_colours_;
   }
   if (odo_count_) {
     const msg::Odometry& o = odo_[(odo_next_ - 1 + kOdoHistory) % kOdoHistory];
@@ -93,7 +93,7 @@ void CognitionObject::localise(const msg::LineSet& m) {
     const std::size_t n = floor.count[static_cast<std::size_t>(vision::LineRole::kFront)];
     for (std::size_t i = 0; i < n; ++i) {
       used |= localiser_.observe(floor.seg[static_cast<std::size_t>(vision::LineRole::kFront)][i],
-                                 landmark_colour_[k], pose, m.timestamp_us);
+                                 landmark_roles_[k].colour[0], pose, m.timestamp_us);
     }
   }
   if (!used) return;

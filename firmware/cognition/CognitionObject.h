@@ -191,10 +191,9 @@ class CognitionObject : public hal::Object {
   PilotSeam* pilot_ = nullptr;
   vision::TargetTracker tracker_;
   vision::Localiser localiser_;
-  // One role table per landmark colour (its class as the only role).
+  // One role table per landmark colour: its class (colour[0]) as the only role.
   static constexpr int kMaxLandmarkColours = 4;
   vision::RoleTable landmark_roles_[kMaxLandmarkColours] = {};
-  std::uint8_t landmark_colour_[kMaxLandmarkColours] = {};
   int landmark_colours_ = 0;
   void localise(const msg::LineSet& m);
   vision::ViewPlanner planner_;

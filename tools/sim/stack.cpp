@@ -1,6 +1,5 @@
 #include "tools/sim/stack.h"
 
-#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <vector>
@@ -41,17 +40,10 @@ Stack::Stack(const StackOptions& o) : legged_walkcal_path_(o.legged_walkcal_path
     char rec[160];
     // In the robot's start frame (the odometry's origin, where the Pilot's
     // requests are given): the map's world is the one the goals are in.
-    const double c = std::cos(o.robot_start.theta_rad), sn = std::sin(o.robot_start.theta_rad);
-    auto local = [&](double x, double y, double* lx, double* ly) {
-      const double dx = x - o.robot_start.x_mm, dy = y - o.robot_start.y_mm;
-      *lx = c * dx + sn * dy;
-      *ly = -sn * dx + c * dy;
-    };
+    const control::Pose2D start(o.robot_start.x_mm, o.robot_start.y_mm, o.robot_start.theta_rad);
     for (const FloorTape& t : o.floor_tapes) {
-      double x1, y1, x2, y2;
-      local(t.x1_mm, t.y1_mm, &x1, &y1);
-      local(t.x2_mm, t.y2_mm, &x2, &y2);
-      std::snprintf(rec, sizeof rec, "line %s %.1f %.1f %.1f %.1f\n", t.colour.c_str(), x1, y1, x2, y2);
+      const Eigen::Vector2d a = start.inverseTransform({t.x1_mm, t.y1_mm}), b = start.inverseTransform({t.x2_mm, t.y2_mm});
+      std::snprintf(rec, sizeof rec, "line %s %.1f %.1f %.1f %.1f\n", t.colour.c_str(), a.x(), a.y(), b.x(), b.y());
       cfg += rec;
     }
     std::snprintf(rec, sizeof rec, "width %.1f\nstart 0 0 0\n", o.floor_tapes.front().width_mm);
