@@ -87,7 +87,8 @@ constexpr double kNearGoalMm = 100.0;   // planGotoStep: within this of the goal
 
 Footprint defaultFootprint() {
   return {static_cast<double>(ers7::kFootprintFront), static_cast<double>(ers7::kFootprintRear),
-          static_cast<double>(ers7::kFootprintHalfWidth), static_cast<double>(ers7::kChestHalfWidth)};
+          static_cast<double>(ers7::kFootprintHalfWidth), static_cast<double>(ers7::kChestHalfWidth),
+          static_cast<double>(ers7::kChestFlatHalfWidth)};
 }
 
 Vec2 toObject(const Box& box, const Vec2& world) { return box.pose.inverseTransform(world); }

@@ -36,6 +36,7 @@ struct Footprint {
   double rear_mm;        // rear behind the origin, positive (mm)
   double half_width_mm;  // (mm)
   double chest_half_width_mm;  // half width of the pushing face (mm)
+  double chest_flat_half_width_mm;  // of its flat part, which holds a box square (mm)
 };
 Footprint defaultFootprint();
 

@@ -40,19 +40,26 @@ Vec2 pushStart(const Box& box, const PushPrimitive& p, const Footprint& fp, doub
 PushResponse predictPush(const Box& box, const PushPrimitive& p, const Footprint& fp) {
   const double w = faceHalfLength(box, p.face);
   const double a = faceDepth(box, p.face);
-  // Contact segment: the chest span on the face, in the push frame's y.
+  // Contact segment: the chest span on the face, in the push frame's y; and
+  // the part of it the chest's flat holds square.
   const double lo = std::max(-w, p.offset_mm - fp.chest_half_width_mm);
   const double hi = std::min(w, p.offset_mm + fp.chest_half_width_mm);
+  const double flat_lo = std::max(-w, p.offset_mm - fp.chest_flat_half_width_mm);
+  const double flat_hi = std::min(w, p.offset_mm + fp.chest_flat_half_width_mm);
   double ux = 0.0, uy = 0.0, om = 0.0;   // push frame: x along the push, y left
   if (lo > hi) {
     // The chest misses the face.
-  } else if (lo <= 0.0 && hi >= 0.0) {
+  } else if (flat_lo <= 0.0 && flat_hi >= 0.0) {
     ux = 1.0;   // stable pushing: the box translates with the chest
   } else {
-    const double b = (lo > 0.0) ? lo : hi;   // contact end nearest the centre line
-    // Limit-surface ratio c = m_max / f_max: the mean distance of the support
-    // area from its centre, for a uniform rectangle about 0.27 of its diagonal.
-    const double c = 0.27 * std::sqrt(box.size_x_mm * box.size_x_mm + box.size_y_mm * box.size_y_mm);
+    // Pushed at the contact nearest the centre line: the flat's end, or
+    // where the chest's rounded side meets the face's end.
+    const double b = flat_lo <= flat_hi ? ((flat_lo > 0.0) ? flat_lo : flat_hi) : ((lo > 0.0) ? lo : hi);
+    // Limit-surface ratio c = m_max / f_max: the mean distance of the
+    // support from its centre, 0.27 of the diagonal for a uniform pressure
+    // and 0.5 for support at the four corners; 0.4 fitted with the flat
+    // width (hal/ers7/robot.h) to MuJoCo's strokes.
+    const double c = 0.4 * std::sqrt(box.size_x_mm * box.size_x_mm + box.size_y_mm * box.size_y_mm);
     const double c2 = c * c;
     const double d = c2 + a * a + b * b;
     ux = (c2 + a * a) / d;

@@ -1,11 +1,11 @@
 // The pushing model of the Pilot: how a box moves when the robot's chest
 // walks into one of its faces.  Quasi-static pushing with Coulomb friction
 // on the floor and an ellipsoidal limit surface (Lynch, Maekawa and Tanie
-// 1992): the chest is a flat line contact; when the line of action through
-// the box's centre of friction crosses the contact segment the box is held
-// against the chest and translates with it ("stable pushing", Lynch and
-// Mason); otherwise it is pushed at the contact end nearest the centre and
-// turns.  The numbers are a prior: the Pilot scales them by what it observes
+// 1992): the chest is a line contact, flat in the middle and rounded at its
+// sides; when the line of action through the box's centre of friction
+// crosses the flat the box is held against the chest and translates with it
+// ("stable pushing", Lynch and Mason); otherwise it is pushed at the contact
+// nearest the centre and turns.  The numbers are a prior: the Pilot scales them by what it observes
 // (PushAdaptation) because the real pressure distribution is unknown.
 #pragma once
 

@@ -160,7 +160,10 @@ void Pilot::decidePushToPose(std::uint64_t now) {
   int n_opts = 0;
   for (int face = 0; face < 4; ++face) {
     const double usable = std::max(0.0, pilot::faceHalfLength(box_, face) - 10.0);
-    for (int k = 0; k < 5; ++k) {
+    for (int m = 0; m < 5; ++m) {
+      // The centre first: among pushes predicted alike, the least off-centre wins.
+      static constexpr int kCentreOut[5] = {2, 1, 3, 0, 4};
+      const int k = kCentreOut[m];
       if (k != 2 && usable < 1.0) continue;
       Option& o = opts[n_opts];
       o.prim.face = face;

@@ -150,6 +150,12 @@ constexpr double kFootprintFront = 120.0;      // chest and front paws ahead of 
 constexpr double kFootprintRear = 125.0;       // rear behind the body origin
 constexpr double kFootprintHalfWidth = 90.0;
 constexpr double kChestHalfWidth = 80.0;       // what meets a pushed box: chest and front legs
+// The flat of the chest between its rounded sides: a box is held square
+// against the chest (pushed without turning) only while the line of action
+// through its centre crosses this part.  Fitted to 337 MuJoCo push strokes
+// (pushto and push suites, seed 3): the observed turn per mm against the
+// pushing model's, rms 9.8 deg/100 mm with the whole 80 mm, 5.7 with 40.
+constexpr double kChestFlatHalfWidth = 40.0;
 
 // ---- Camera -----------------------------------------------------------------
 // Layer H of OFbkImageVectorData (odataFBK_YCrCb_HPF).  A row is six bands

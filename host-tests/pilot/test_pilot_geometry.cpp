@@ -308,6 +308,32 @@ TEST(PilotPushModel, CentredPushTranslatesOffsetPushTurns) {
   EXPECT_NEAR(s.x(), -30.0, 1e-9);   // left of +y is -x
 }
 
+TEST(PilotPushModel, OnlyTheChestsFlatHoldsABoxSquare) {
+  // A line of action within the chest's flat translates the box; one past
+  // the flat but still under the chest's rounded side turns it (MuJoCo's
+  // strokes 60-80 mm off the centre turned boxes 5-20 deg per 100 mm),
+  // less the nearer the flat's end is to the centre line, and the model
+  // has no jump where the flat's end crosses it.
+  const Box b = makeBox(0.0, 0.0, 0.0, 300.0, 200.0);
+  const Footprint fp = defaultFootprint();
+  ASSERT_LT(fp.chest_flat_half_width_mm, fp.chest_half_width_mm);
+  PushPrimitive p;
+  p.face = 0;   // the back, 200 mm long: half length 100
+  p.offset_mm = fp.chest_flat_half_width_mm - 5.0;
+  EXPECT_EQ(predictPush(b, p, fp).dtheta, 0.0);
+  p.offset_mm = fp.chest_flat_half_width_mm + 1.0;
+  const double just_past = predictPush(b, p, fp).dtheta;
+  EXPECT_LT(just_past, 0.0);
+  EXPECT_GT(just_past, -0.0002);   // under 1.2 deg per 100 mm
+  p.offset_mm = 0.5 * (fp.chest_flat_half_width_mm + fp.chest_half_width_mm);
+  const double under_the_side = predictPush(b, p, fp).dtheta;
+  EXPECT_LT(under_the_side, 10.0 * just_past);
+  p.offset_mm = 95.0;
+  EXPECT_LT(predictPush(b, p, fp).dtheta, under_the_side);
+  p.offset_mm = -p.offset_mm;   // mirrored: the other way
+  EXPECT_GT(predictPush(b, p, fp).dtheta, -under_the_side);
+}
+
 TEST(PilotPushModel, FaceForAPushDirectionAndTheOffsetOnIt) {
   // Each face's own direction, and directions up to 45 deg off it.
   for (int f = 0; f < 4; ++f) {
