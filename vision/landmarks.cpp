@@ -157,6 +157,7 @@ void Localiser::reset(const Pose2D& world_pose, const Pose2D& odom_pose, double 
   std::memset(P_, 0, sizeof P_);
   P_[0][0] = P_[1][1] = sigma_mm * sigma_mm;
   P_[2][2] = sigma_rad * sigma_rad;
+  drift_rad_ = drift_mm_ = 0.0;
 }
 
 void Localiser::onOdometry(const Pose2D& odom_pose, double distance_mm) {
@@ -186,9 +187,15 @@ void Localiser::onOdometry(const Pose2D& odom_pose, double distance_mm) {
     N[i][2] = FP[i][2];
   }
   std::memcpy(P_, N, sizeof P_);
-  const double qp = p_.position_per_sqrt_mm * p_.position_per_sqrt_mm * walked;
-  const double qh = p_.heading_per_sqrt_mm * p_.heading_per_sqrt_mm * walked +
-                    (p_.heading_per_rad * d.theta) * (p_.heading_per_rad * d.theta);
+  // The gain errors' sigma since the last correction grows by dh (rad) and
+  // dp (mm): its variance by (s + d)^2 - s^2.
+  const double dh = p_.heading_per_mm_forward * std::fabs(d.x) + p_.heading_per_mm_sideways * std::fabs(d.y) +
+                    p_.heading_per_rad * std::fabs(d.theta);
+  const double dp = p_.position_per_mm_forward * std::fabs(d.x) + p_.position_per_mm_sideways * std::fabs(d.y);
+  const double qp = p_.position_per_sqrt_mm * p_.position_per_sqrt_mm * walked + dp * (2.0 * drift_mm_ + dp);
+  const double qh = p_.heading_per_sqrt_mm * p_.heading_per_sqrt_mm * walked + dh * (2.0 * drift_rad_ + dh);
+  drift_rad_ += dh;
+  drift_mm_ += dp;
   P_[0][0] += qp;
   P_[1][1] += qp;
   P_[2][2] += qh;
@@ -223,7 +230,7 @@ bool Localiser::observe(const PlaneLine& seg, std::uint8_t colour, const Pose2D&
   const double ra2 = endVar(seg.sigma_a_mm, range_a), rb2 = endVar(seg.sigma_b_mm, range_b);
   const Eigen::Vector2d dir = (qb - qa) / len;
   int best = -1;
-  double best_d2 = p_.gate_chi2;
+  double best_d2 = p_.gate_chi2, second_d2 = p_.gate_chi2;
   double bH[2][3] = {}, bnu[2] = {}, bS[2][2] = {};
   for (std::size_t i = 0; i < map_.count; ++i) {
     const FloorLine& L = map_.line[i];
@@ -260,12 +267,22 @@ bool Localiser::observe(const PlaneLine& seg, std::uint8_t colour, const Pose2D&
     if (!(det > 0.0)) continue;
     const double d2 = (S[1][1] * nu[0] * nu[0] - 2.0 * S[0][1] * nu[0] * nu[1] + S[0][0] * nu[1] * nu[1]) / det;
     if (d2 < best_d2) {
+      second_d2 = best_d2;
       best_d2 = d2;
       best = static_cast<int>(i);
       std::memcpy(bH, H, sizeof H);
       std::memcpy(bnu, nu, sizeof nu);
       std::memcpy(bS, S, sizeof S);
+    } else if (d2 < second_d2) {
+      second_d2 = d2;
     }
+  }
+  if (best >= 0 && second_d2 < best_d2 + p_.ambiguity_chi2) {
+    // Another line of the map explains it nearly as well (parallel lines
+    // of a grid, an estimate unsure across them): which one it is, this
+    // segment cannot tell.  Neither refused nor used.
+    ++counters_.ambiguous;
+    return false;
   }
   if (best < 0) {
     ++counters_.rejected;
@@ -309,11 +326,15 @@ bool Localiser::observe(const PlaneLine& seg, std::uint8_t colour, const Pose2D&
   // Symmetric again (rounding).
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < i; ++j) N[i][j] = N[j][i] = 0.5 * (N[i][j] + N[j][i]);
+  const double prior_pos = P_[0][0] + P_[1][1], prior_rad = P_[2][2];
   std::memcpy(P_, N, sizeof P_);
   const double min_mm2 = p_.min_sigma_mm * p_.min_sigma_mm, min_rad2 = p_.min_sigma_rad * p_.min_sigma_rad;
   P_[0][0] = std::max(P_[0][0], min_mm2);
   P_[1][1] = std::max(P_[1][1], min_mm2);
   P_[2][2] = std::max(P_[2][2], min_rad2);
+  // What the segment measured of the gain errors' drift is gone from it.
+  if (prior_pos > 0.0) drift_mm_ *= std::sqrt(std::min(1.0, (P_[0][0] + P_[1][1]) / prior_pos));
+  if (prior_rad > 0.0) drift_rad_ *= std::sqrt(std::min(1.0, P_[2][2] / prior_rad));
   x_ = Pose2D(x_.x + dx[0], x_.y + dx[1], x_.theta + dx[2]);
   ++counters_.accepted;
   have_fix_ = true;

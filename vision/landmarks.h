@@ -33,6 +33,7 @@
 #include <cstdint>
 
 #include "control/pose2d.h"
+#include "hal/ers7/robot.h"
 #include "vision/target_model.h"
 #include "vision/target_spec.h"
 
@@ -62,13 +63,22 @@ bool loadLandmarkMap(const char* path, const char* const* names, std::size_t num
                      SpecError* err);
 
 struct LocaliserParams {
-  // Uncertainty the odometry adds (1 sigma, random-walk per unit of motion):
-  // heading per sqrt(mm) walked and per rad turned, position per sqrt(mm)
-  // walked.  Around the simulator's walk error and the walkcal residuals:
-  // about 2 deg and 10 mm over a 300 mm walk.
-  double heading_per_sqrt_mm = 0.002;
-  double heading_per_rad = 0.05;
-  double position_per_sqrt_mm = 0.6;
+  // Uncertainty the odometry adds (1 sigma).  The walk's gain errors
+  // persist over a walk (hal/ers7/robot.h kWalkGainError, from the walkcal
+  // runs), so since the last accepted segment the heading's error grows in
+  // proportion to the distance walked forward and sideways and the angle
+  // turned, and the position's with the distance; a random walk per
+  // sqrt(mm) walked is added on top.  (The earlier random walk alone, 2 deg
+  // over 300 mm, took a 24 deg turn with sideways steps in MuJoCo pushto
+  // trial 14, seed 1, 19 deg off as sure to 2 deg: the lines then pulled it
+  // onto the wrong grid line, 500 mm away.)
+  double heading_per_mm_forward = ers7::kWalkGainError[2][0];
+  double heading_per_mm_sideways = ers7::kWalkGainError[2][1];
+  double heading_per_rad = ers7::kWalkGainError[2][2];
+  double position_per_mm_forward = ers7::kWalkGainError[0][0];
+  double position_per_mm_sideways = ers7::kWalkGainError[1][1];
+  double heading_per_sqrt_mm = 0.001;
+  double position_per_sqrt_mm = 0.4;
   // A seen end's perpendicular offset: its projection's sigma, this added,
   // and a term growing with the square of its range (a small error in the
   // body's pitch moves far floor points most; MuJoCo push trial 3, seed 1:
@@ -84,6 +94,13 @@ struct LocaliserParams {
   double max_angle_rad = 0.35;     // a segment this far from a line's direction is not it
   double along_margin_mm = 150.0;  // how far past a line's ends a segment may lie
   double gate_chi2 = 13.8;         // 2 dof, 0.999
+  // A segment that a second line within the gate explains nearly as well
+  // (its chi-square less than this above the best's: a likelihood ratio
+  // under e^3, 20) is not used.  MuJoCo pushto trial 16, seed 1: with the
+  // estimate unsure across a 500 mm grid (95-135 mm, 6 deg), segments 1.4 m
+  // away were matched to the neighbour of their line, and the estimate
+  // jumped 500 mm.
+  double ambiguity_chi2 = 6.0;
   // After this many segments in a row that no map line explains, the
   // estimate is taken as lost by that much more (a slip, a kick: the robot
   // is not where odometry carried it) so that the lines can catch it again.
@@ -98,6 +115,7 @@ struct LocaliserCounters {
   std::uint32_t segments = 0;   // floor segments offered
   std::uint32_t accepted = 0;   // matched to a map line and merged
   std::uint32_t rejected = 0;   // no map line within the gate
+  std::uint32_t ambiguous = 0;  // two map lines within it, neither much better
   std::uint32_t short_ = 0;     // too short to use
   std::uint32_t far = 0;        // an end beyond max_range_mm
   std::uint32_t widened = 0;    // times lost_after_rejects widened the estimate
@@ -153,6 +171,9 @@ class Localiser {
   double dist_ = 0.0;      // path walked at odom_
   bool have_odom_ = false;
   double P_[3][3] = {};    // covariance of x_ (mm, mm, rad)
+  // The gain errors' share since the last accepted segment (1 sigma, rad
+  // and mm): they add to P_ as a sum, not as a sum of squares.
+  double drift_rad_ = 0.0, drift_mm_ = 0.0;
   bool have_fix_ = false;
   std::uint64_t last_fix_us_ = 0;
   LocaliserCounters counters_;

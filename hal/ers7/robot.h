@@ -194,6 +194,14 @@ constexpr double kDefaultShutterS = 1.0 / 100.0;
 constexpr double kMaxForwardMmS = 180.0;
 constexpr double kMaxSidewaysMmS = 140.0;
 constexpr double kMaxTurnRadS = 1.8;
+// The walk's gain errors (1 sigma), fitted to the walkcal runs of a real
+// ERS-7 (tools/sim/walk_model.h says how): the error on an achieved axis
+// (rows: forward mm/s, sideways mm/s, turn rad/s) per unit of command on an
+// axis (columns: vx mm/s, vy mm/s, omega rad/s).  They persist over a walk
+// (the runs' residuals are systematic), so odometry's error grows with the
+// distance, not its square root: sideways walking turns the body 0.5 mrad
+// per mm (3 deg over 100 mm), turns are 8 % off.
+constexpr double kWalkGainError[3][3] = {{0.06, 0.11, 0.0}, {0.06, 0.09, 0.0}, {0.00017, 0.00053, 0.08}};
 
 // ---- Sensors ----------------------------------------------------------------
 constexpr double kIrNearMinMm = 50.0, kIrNearMaxMm = 500.0;

@@ -113,6 +113,37 @@ TEST(Localiser, AFloorLineTakesOutTheWalksHeadingDrift) {
   EXPECT_EQ(loc.counters().accepted, 40u);
 }
 
+TEST(Localiser, TheWalksGainErrorsWidenItWithTheDistanceNotItsSquareRoot) {
+  // Walking sideways turns the body (hal/ers7/robot.h: 0.5 mrad per mm, a
+  // gain error that lasts the walk): 400 mm to the left in 10 mm steps,
+  // odometry saying no turn, the robot truly turning 10 deg.  The localiser
+  // must hold that as likely (a random walk per step would be sure to a few
+  // degrees and refuse the lines that show the truth), then take it out.
+  Localiser loc;
+  loc.setMap(cross());
+  Pose2D truth, odo;
+  loc.onOdometry(odo, 0.0);
+  double walked = 0;
+  for (int i = 1; i <= 40; ++i) {
+    odo = odo * Pose2D(0.0, 10.0, 0.0);
+    truth = truth * Pose2D(0.0, 10.0, 0.25 * kDeg);
+    walked += 10.0;
+    loc.onOdometry(odo, walked);
+  }
+  EXPECT_GT(loc.headingSigma(), 0.9 * loc.params().heading_per_mm_sideways * 400.0);
+  for (int k = 0; k < 40; ++k)
+    EXPECT_TRUE(loc.observe(seen(truth, 300.0 + 5 * (k % 20), 500.0, 600.0 + 5 * (k % 20), 500.0), kOrange, odo, 1000))
+        << k;
+  EXPECT_NEAR(angleDiff(loc.robot().theta, truth.theta), 0.0, 1.0 * kDeg);
+  // Turning in place: 8 % of the angle, however finely odometry reports it.
+  loc.reset(Pose2D(), odo, 10.0, 0.01);
+  for (int i = 1; i <= 90; ++i) {
+    odo = odo * Pose2D(0.0, 0.0, 1.0 * kDeg);
+    loc.onOdometry(odo, walked);
+  }
+  EXPECT_GT(loc.headingSigma(), 0.9 * loc.params().heading_per_rad * 90.0 * kDeg);
+}
+
 TEST(Localiser, TwoLinesAtRightAnglesFixThePosition) {
   Localiser loc;
   LandmarkMap m = cross();
@@ -149,6 +180,27 @@ TEST(Localiser, RefusesSegmentsNoMapLineExplains) {
   EXPECT_FALSE(loc.fresh(10));
   EXPECT_NEAR(loc.robot().x, 0.0, 1e-9);
   EXPECT_NEAR(loc.robot().theta, 0.0, 1e-9);
+}
+
+TEST(Localiser, ASegmentTwoParallelLinesExplainIsNotUsed) {
+  // Lines y = 500 and y = 800; the robot truly at the origin.  Unsure by
+  // 200 mm, a segment on y = 500 could as well be y = 800 seen by a robot
+  // 300 mm further left: neither line is taken.  Sure to 20 mm, it is.
+  LandmarkMap m;
+  SpecError e;
+  ASSERT_TRUE(parse("line orange -1000 500 1000 500\nline orange -1000 800 1000 800\n", &m, &e)) << e.text;
+  Localiser loc;
+  loc.setMap(m, 200.0, 0.03);
+  const Pose2D odo;
+  loc.onOdometry(odo, 0.0);
+  loc.reset(Pose2D(0.0, 150.0, 0.0), odo, 200.0, 0.03);   // believed halfway between the two explanations
+  EXPECT_FALSE(loc.observe(seen(odo, 200.0, 500.0, 500.0, 500.0), kOrange, odo, 10));
+  EXPECT_EQ(loc.counters().ambiguous, 1u);
+  EXPECT_EQ(loc.counters().rejected, 0u);
+  EXPECT_NEAR(loc.robot().y, 150.0, 1e-9);
+  loc.reset(Pose2D(0.0, 30.0, 0.0), odo, 20.0, 0.03);
+  EXPECT_TRUE(loc.observe(seen(odo, 200.0, 500.0, 500.0, 500.0), kOrange, odo, 20));
+  EXPECT_LT(std::fabs(loc.robot().y), 30.0);
 }
 
 TEST(Localiser, AViewTakenBeforeTheLatestOdometryIsPlacedWhereTheRobotWasThen) {

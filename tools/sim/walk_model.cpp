@@ -1,5 +1,7 @@
 #include "tools/sim/walk_model.h"
 
+#include "hal/ers7/robot.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -136,9 +138,8 @@ WalkFit defaultWalkFit() {
   fit.sigma[0] = 10.9;   // mm/s
   fit.sigma[1] = 9.8;    // mm/s
   fit.sigma[2] = 0.074;  // rad/s
-  const double k[kAxes][kAxes] = {{0.06, 0.11, 0.0}, {0.06, 0.09, 0.0}, {0.00017, 0.00053, 0.08}};
   for (int a = 0; a < kAxes; ++a)
-    for (int b = 0; b < kAxes; ++b) fit.k[a][b] = k[a][b];
+    for (int b = 0; b < kAxes; ++b) fit.k[a][b] = ers7::kWalkGainError[a][b];
   fit.source = "built-in";
   return fit;
 }

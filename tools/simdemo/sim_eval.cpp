@@ -263,10 +263,10 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
           // The localiser's robot against the truth (its world is the start frame).
           const control::Pose2D lr = loc.robot();
           const Pose lw = w.robot * Pose(lr.x, lr.y, lr.theta);
-          std::fprintf(o.trace, "    loc off %3.0f mm %5.1f deg sd %3.0f mm %4.1f deg | segments %u accepted %u rejected %u\n",
+          std::fprintf(o.trace, "    loc off %3.0f mm %5.1f deg sd %3.0f mm %4.1f deg | segments %u accepted %u rejected %u ambiguous %u\n",
                        std::hypot(lw.x - r.x, lw.y - r.y), control::angleDiff(lw.theta, r.theta) * 57.2958,
                        loc.positionSigma(), loc.headingSigma() * 57.2958, loc.counters().segments,
-                       loc.counters().accepted, loc.counters().rejected);
+                       loc.counters().accepted, loc.counters().rejected, loc.counters().ambiguous);
           const vision::LandmarkObservation& lo = loc.lastObservation();
           if (lo.line >= 0) {
             // The last merged segment through the true robot pose: how far off the map line it lies.
