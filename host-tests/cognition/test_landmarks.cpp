@@ -40,6 +40,18 @@ PlaneLine seen(const Pose2D& truth, double ax, double ay, double bx, double by, 
   return l;
 }
 
+// Dead reckoning: `steps` odometry steps of `odo_step` while the robot truly
+// moves by `true_step` each, reported to the localiser as they happen.
+void walk(Localiser* loc, int steps, const Pose2D& odo_step, const Pose2D& true_step, Pose2D* odo, Pose2D* truth,
+          double* walked) {
+  for (int i = 0; i < steps; ++i) {
+    *odo = *odo * odo_step;
+    *truth = *truth * true_step;
+    *walked += std::hypot(odo_step.x, odo_step.y);
+    loc->onOdometry(*odo, *walked);
+  }
+}
+
 }  // namespace
 
 TEST(LandmarkMap, ParsesLinesWidthAndStart) {
@@ -88,12 +100,7 @@ TEST(Localiser, AFloorLineTakesOutTheWalksHeadingDrift) {
   Pose2D truth, odo;
   loc.onOdometry(odo, 0.0);
   double walked = 0;
-  for (int i = 1; i <= 60; ++i) {
-    odo = odo * Pose2D(10.0, 0.0, 0.0);
-    truth = truth * Pose2D(10.0, 0.0, 0.1 * kDeg);
-    walked += 10.0;
-    loc.onOdometry(odo, walked);
-  }
+  walk(&loc, 60, Pose2D(10.0, 0.0, 0.0), Pose2D(10.0, 0.0, 0.1 * kDeg), &odo, &truth, &walked);
   const double sigma_before = loc.headingSigma();
   EXPECT_GT(sigma_before, 2.0 * kDeg);   // the walk made it uncertain
   EXPECT_NEAR(angleDiff(loc.robot().theta, truth.theta), -6.0 * kDeg, 1e-6);   // dead reckoning alone
@@ -124,12 +131,7 @@ TEST(Localiser, TheWalksGainErrorsWidenItWithTheDistanceNotItsSquareRoot) {
   Pose2D truth, odo;
   loc.onOdometry(odo, 0.0);
   double walked = 0;
-  for (int i = 1; i <= 40; ++i) {
-    odo = odo * Pose2D(0.0, 10.0, 0.0);
-    truth = truth * Pose2D(0.0, 10.0, 0.25 * kDeg);
-    walked += 10.0;
-    loc.onOdometry(odo, walked);
-  }
+  walk(&loc, 40, Pose2D(0.0, 10.0, 0.0), Pose2D(0.0, 10.0, 0.25 * kDeg), &odo, &truth, &walked);
   EXPECT_GT(loc.headingSigma(), 0.9 * loc.params().heading_per_mm_sideways * 400.0);
   for (int k = 0; k < 40; ++k)
     EXPECT_TRUE(loc.observe(seen(truth, 300.0 + 5 * (k % 20), 500.0, 600.0 + 5 * (k % 20), 500.0), kOrange, odo, 1000))
@@ -137,10 +139,7 @@ TEST(Localiser, TheWalksGainErrorsWidenItWithTheDistanceNotItsSquareRoot) {
   EXPECT_NEAR(angleDiff(loc.robot().theta, truth.theta), 0.0, 1.0 * kDeg);
   // Turning in place: 8 % of the angle, however finely odometry reports it.
   loc.reset(Pose2D(), odo, 10.0, 0.01);
-  for (int i = 1; i <= 90; ++i) {
-    odo = odo * Pose2D(0.0, 0.0, 1.0 * kDeg);
-    loc.onOdometry(odo, walked);
-  }
+  walk(&loc, 90, Pose2D(0.0, 0.0, 1.0 * kDeg), Pose2D(0.0, 0.0, 1.0 * kDeg), &odo, &truth, &walked);
   EXPECT_GT(loc.headingSigma(), 0.9 * loc.params().heading_per_rad * 90.0 * kDeg);
 }
 
