@@ -50,6 +50,12 @@ constexpr double kPoseCriterionRad = 0.1745;
 // most the request's max_walk_mm), up to this much (mm).
 constexpr double kMm = kPoseCriterionMm, kRad = kPoseCriterionRad;
 constexpr double kPlanTravelMaxMm = 600.0;
+// The responses are linear in the travel, which holds while the box turns
+// little: a push is planned to turn it at most this much (rad).  (MuJoCo
+// pushto trial 19, seed 1: a plan of two pushes 490 mm each way, one turning
+// the box +85 deg and the other back, began with the first; the box ended
+// 83 deg off.)
+constexpr double kPlanTurnMaxRad = 0.5;
 // What a change of face costs in those units: the walk round the box (about
 // 20 s to the next face in MuJoCo), and with it the time limit's margin.
 constexpr double kAdjacentFaceCost = 0.5;
@@ -155,6 +161,7 @@ void Pilot::decidePushToPose(std::uint64_t now) {
     int face, off;
     Vec2 a;          // world motion per mm
     double dth;      // rad per mm
+    double max_travel;   // planned at most (mm)
   };
   Option opts[4 * 5];
   int n_opts = 0;
@@ -173,6 +180,7 @@ void Pilot::decidePushToPose(std::uint64_t now) {
       o.off = k;
       o.a = Vec2(c * resp.dx - sn * resp.dy, sn * resp.dx + c * resp.dy);
       o.dth = resp.dtheta;
+      o.max_travel = std::min(kPlanTravelMaxMm, kPlanTurnMaxRad / std::max(1e-9, std::fabs(o.dth)));
       if (o.a.squaredNorm() / (kMm * kMm) + o.dth * o.dth / (kRad * kRad) > 1e-12) ++n_opts;
     }
   }
@@ -211,7 +219,7 @@ void Pilot::decidePushToPose(std::uint64_t now) {
     double vi[3];
     weighted(opts[i], vi);
     const double ii = dot3(vi, vi);
-    const double ti1 = clampd(dot3(vi, e0) / ii, 0.0, kPlanTravelMaxMm);
+    const double ti1 = clampd(dot3(vi, e0) / ii, 0.0, opts[i].max_travel);
     const double start_cost = changeCost(pose_prim_face_, pose_prim_off_, opts[i].face, opts[i].off);
     for (int j = -1; j < n_opts; ++j) {
       if (j == i) continue;
@@ -228,8 +236,8 @@ void Pilot::decidePushToPose(std::uint64_t now) {
         tj = (ii * dot3(vj, e0) - ij * dot3(vi, e0)) / det;
         // Both pushes must help (the one-push plans cover the rest).
         if (ti < kMinTravelMm || tj < kMinTravelMm) continue;
-        ti = std::min(ti, kPlanTravelMaxMm);
-        tj = std::min(tj, kPlanTravelMaxMm);
+        ti = std::min(ti, opts[i].max_travel);
+        tj = std::min(tj, opts[j].max_travel);
         res = left(vi, ti, vj, tj);
       }
       if (ti < kMinTravelMm) continue;

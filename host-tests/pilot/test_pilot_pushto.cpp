@@ -4,6 +4,7 @@
 // pushing model when the chest walks into it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -33,6 +34,7 @@ struct PushWorld {
   int out_and_back = 0;    // of them, those that ended where they began
   int faces_used = 0;      // changes of the face pushed (the first counts)
   int last_face = -1;
+  double max_stroke_turn = 0.0;   // the most one pushing queue turned the box (rad)
   std::uint64_t now = 0;
   std::uint32_t queue_id = 0, views = 0;
   std::uint8_t queue_state = msg::WaypointStatus::kIdle;
@@ -69,6 +71,7 @@ struct PushWorld {
     }
     const pilot::Footprint fp = pilot::defaultFootprint();
     const Pose start = robot;
+    const Box box_before = box;
     bool pushed = false;
     for (std::uint32_t i = 0; i < q.num_waypoints; ++i) {
       const msg::Waypoint& w = q.waypoints[i];
@@ -89,6 +92,7 @@ struct PushWorld {
     }
     if (pushed) {
       ++strokes;
+      max_stroke_turn = std::max(max_stroke_turn, std::fabs(angleDiff(box.pose.theta, box_before.pose.theta)));
       if (std::hypot(robot.x - start.x, robot.y - start.y) < 1.0) ++out_and_back;
     }
     queue_state = msg::WaypointStatus::kRunning;
@@ -192,6 +196,28 @@ TEST(PilotPushTo, TurnAndTranslateTakesFewStrokesAndFaces) {
     EXPECT_LT(err_rad, 0.11) << turn;
     EXPECT_LE(w.strokes, 6) << turn;
     EXPECT_LE(w.faces_used, 3) << turn << " strokes " << w.strokes << " " << w.events[0].text;
+  }
+}
+
+// The responses are linear in the travel only while the box turns little:
+// a goal far to the side and turned a little must not be planned as two
+// long pushes that turn the box a long way and back (MuJoCo pushto trial
+// 19, seed 1: the first of them turned it 33 deg the wrong way, and it
+// ended 83 deg off).
+TEST(PilotPushTo, NoStrokeIsPlannedToTurnTheBoxFar) {
+  // Goals 400 mm away all round the box, turned +-0.3 rad: no stroke turns
+  // the box more than 20 deg.
+  for (int k = 0; k < 12; ++k) {
+    for (const double turn : {-0.3, 0.3}) {
+      PushWorld w = longBox();
+      Pilot p;
+      const double dir = k * kHalfPi / 3.0;
+      const msg::PilotRequest r = poseRequest(w.box, Pose(400.0 * std::cos(dir), 400.0 * std::sin(dir), turn));
+      ASSERT_EQ(w.run(p, 900.0, &r), 1);
+      EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+      // Without the limit: strokes of 0.52 rad toward goals at 0 and 180 deg.
+      EXPECT_LT(w.max_stroke_turn, 0.35) << "goal at " << k * 30 << " deg, turned " << turn;
+    }
   }
 }
 
