@@ -7,7 +7,11 @@
 #   WLAN=FILE                    network settings file (KEY=VALUE, as WLANDFLT.TXT)
 #   ESSID= HOSTNAME= WEPKEY= APMODE= CHANNEL= IP= NETMASK= GATEWAY= DNS=
 #                                the same on the command line (IP= means no DHCP)
-#   COLTABLE= COLNAMES= TARGET= PARAMS=   hakobu's own configuration files
+#   COLTABLE=FILE.tm COLNAMES=FILE.col TARGET=FILE LANDMARKS=FILE
+#                                hakobu's own configuration (firmware/setup/stick_setup.h):
+#                                the colour table and its classes (default: the shared
+#                                ERS-7 table when ../shared/data has it), the target spec
+#                                (default: the built-in one), the floor landmark map
 #   OPENRSDK_ROOT=DIR            an installed OPEN-R SDK (objects and system files)
 # The tree: OUT/OPEN-R/MW/CONF/{OBJECT,CONNECT}.CFG (MS/, the files the host
 # runtime reads too), OUT/OPEN-R/MW/OBJS/*.BIN (SDK builds only),
@@ -87,10 +91,16 @@ copy_conf() {   # VAR NAME83 what
   cp "$src" "$OUT/OPEN-R/MW/DATA/$2"
   say "$3: $src -> OPEN-R/MW/DATA/$2"
 }
-copy_conf COLTABLE COLOR.COL "colour table"
-copy_conf COLNAMES COLORS.TXT "colour names"
+shared_data=$ROOT/../shared/data/ers7
+if [ -z "${COLTABLE:-}" ] && [ -z "${COLNAMES:-}" ] && [ -f "$shared_data/7general.tm" ] && [ -f "$shared_data/default.col" ]; then
+  COLTABLE=$shared_data/7general.tm COLNAMES=$shared_data/default.col
+fi
+[ -n "${COLTABLE:-}" ] && [ -z "${COLNAMES:-}" ] && die "COLTABLE=$COLTABLE needs its class list: COLNAMES=FILE.col"
+[ -n "${COLNAMES:-}" ] && [ -z "${COLTABLE:-}" ] && die "COLNAMES=$COLNAMES needs its table: COLTABLE=FILE.tm"
+copy_conf COLTABLE COLOR.TM "colour table"
+copy_conf COLNAMES COLOR.COL "colour classes"
 copy_conf TARGET TARGET.CFG "target specification"
-copy_conf PARAMS PARAMS.CFG "parameters"
+copy_conf LANDMARKS LANDMARK.CFG "floor landmarks"
 rmdir "$OUT/OPEN-R/MW/DATA" 2>/dev/null || true
 rmdir "$OUT/OPEN-R/MW/OBJS" 2>/dev/null || true
 rmdir "$OUT/OPEN-R/SYSTEM/CONF" "$OUT/OPEN-R/SYSTEM" 2>/dev/null || true

@@ -149,6 +149,11 @@ bool ColorTable::parseTm(const std::uint8_t* data, std::size_t size, const char*
 }
 
 bool ColorTable::parseCol(const char* text, std::size_t size, const char* file, LoadError& err) {
+  return parseColClasses(text, size, file, classes_, kMaxClasses, &num_classes_, err);
+}
+
+bool parseColClasses(const char* text, std::size_t size, const char* file, ColorClass* out, int cap, int* count,
+                     LoadError& err) {
   const char* p = text;
   const char* end = text + size;
   int n = 0;
@@ -170,8 +175,8 @@ bool ColorTable::parseCol(const char* text, std::size_t size, const char* file, 
       fail(err, "%s:%d: class index %u out of order: expected %d", file, line, index, n);
       return false;
     }
-    if (n >= kMaxClasses) {
-      fail(err, "%s:%d: more than %d classes", file, line, kMaxClasses);
+    if (n >= cap) {
+      fail(err, "%s:%d: more than %d classes", file, line, cap);
       return false;
     }
     q = skipSpace(q, eol);
@@ -203,9 +208,8 @@ bool ColorTable::parseCol(const char* text, std::size_t size, const char* file, 
       return false;
     }
     const std::size_t name_len = static_cast<std::size_t>(q - name);
-    if (name_len == 0 || name_len >= sizeof classes_[0].name) {
-      fail(err, "%s:%d: field 3 (name) must be 1-%zu characters", file, line,
-           sizeof classes_[0].name - 1);
+    if (name_len == 0 || name_len >= sizeof out[0].name) {
+      fail(err, "%s:%d: field 3 (name) must be 1-%zu characters", file, line, sizeof out[0].name - 1);
       return false;
     }
     ++q;
@@ -222,7 +226,7 @@ bool ColorTable::parseCol(const char* text, std::size_t size, const char* file, 
       fail(err, "%s:%d: unexpected text after field 5", file, line);
       return false;
     }
-    ColorClass& c = classes_[n];
+    ColorClass& c = out[n];
     c.r = static_cast<std::uint8_t>(rgb[0]);
     c.g = static_cast<std::uint8_t>(rgb[1]);
     c.b = static_cast<std::uint8_t>(rgb[2]);
@@ -237,7 +241,7 @@ bool ColorTable::parseCol(const char* text, std::size_t size, const char* file, 
     fail(err, "%s: no colour classes", file);
     return false;
   }
-  num_classes_ = n;
+  *count = n;
   return true;
 }
 
@@ -274,6 +278,11 @@ bool ColorTable::load(const char* tm_path, const char* col_path, LoadError& err)
   }
   if (!parseTm(buffer, size, tm_path, err)) return false;
 
+  if (!loadColClasses(col_path, classes_, kMaxClasses, &num_classes_, err)) return false;
+  return checkCells(tm_path, col_path, err);
+}
+
+bool loadColClasses(const char* col_path, ColorClass* out, int cap, int* count, LoadError& err) {
   // The .col: small text, read into a bounded buffer.
   char text[8192];
   std::FILE* c = std::fopen(col_path, "rb");
@@ -288,8 +297,7 @@ bool ColorTable::load(const char* tm_path, const char* col_path, LoadError& err)
     fail(err, "%s: longer than %zu bytes: not a .col file", col_path, sizeof text);
     return false;
   }
-  if (!parseCol(text, n, col_path, err)) return false;
-  return checkCells(tm_path, col_path, err);
+  return parseColClasses(text, n, col_path, out, cap, count, err);
 }
 
 bool ColorTable::writeTm(const char* path, LoadError& err) const {

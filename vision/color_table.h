@@ -31,6 +31,13 @@ struct LoadError {
   bool failed() const { return text[0] != '\0'; }
 };
 
+// The class list of a .col alone (what needs the names, not the cells: the
+// cognition object binds the target's colour names with it).  Parses into
+// out[0..*count), at most cap classes; *count is set only on success.
+bool parseColClasses(const char* text, std::size_t size, const char* file, ColorClass* out, int cap, int* count,
+                     LoadError& err);
+bool loadColClasses(const char* col_path, ColorClass* out, int cap, int* count, LoadError& err);
+
 class ColorTable {
  public:
   static constexpr int kYBits = 4, kUBits = 6, kVBits = 6;

@@ -310,6 +310,23 @@ bool parseTargetSpec(const char* text, std::size_t len, const char* file, Target
   return true;
 }
 
+TargetSpec defaultTargetSpec() {
+  TargetSpec s;
+  const auto name = [](char (&dst)[TargetSpec::kNameLen], const char* src) {
+    std::size_t i = 0;
+    for (; src[i] != '\0' && i + 1 < TargetSpec::kNameLen; ++i) dst[i] = src[i];
+    dst[i] = '\0';
+  };
+  name(s.front, "pink");
+  name(s.back, "blue");
+  name(s.side, "yellow");
+  s.height_mm = 90;
+  s.tape_width_mm = 20;
+  s.end_inset_mm = 10;
+  s.edge_inset_mm = 5;
+  return s;
+}
+
 bool readConfigFile(const char* path, const char* what, char* buf, std::size_t cap, std::size_t* n,
                     SpecError* err) {
   std::FILE* f = std::fopen(path, "rb");

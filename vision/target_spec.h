@@ -53,6 +53,11 @@ struct SpecError {
 bool parseTargetSpec(const char* text, std::size_t len, const char* file, TargetSpec* out,
                      SpecError* err);
 
+// The spec the robot assumes when the stick has none (TARGET.CFG absent):
+// a 90 mm high box, pink front line, blue back, yellow side, 20 mm tape
+// stopping 10 mm short of the ends and 5 mm in from the long edges.
+TargetSpec defaultTargetSpec();
+
 // Reads a small configuration file whole into buf (at most cap - 1 bytes;
 // *n: its length).  Errors name the file and, for one too large or not
 // there, `what` it should have been.

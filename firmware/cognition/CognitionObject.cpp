@@ -7,21 +7,6 @@
 #include "vision/target_infer.h"
 
 namespace hakobu::cognition {
-namespace {
-
-vision::TargetSpec defaultSpec() {
-  vision::TargetSpec s;
-  msg::setText(s.front, "pink");
-  msg::setText(s.back, "blue");
-  msg::setText(s.side, "yellow");
-  s.height_mm = 90;
-  s.tape_width_mm = 20;
-  s.end_inset_mm = 10;
-  s.edge_inset_mm = 5;
-  return s;
-}
-
-}  // namespace
 
 msg::TargetModel toMessage(const vision::TargetEstimate& m, const vision::TargetSpec& spec) {
   msg::TargetModel t{};
@@ -54,7 +39,7 @@ msg::TargetModel toMessage(const vision::TargetEstimate& m, const vision::Target
 }
 
 CognitionObject::CognitionObject()
-    : hal::Object(kName), spec_(defaultSpec()), tracker_(spec_), planner_(spec_) {}
+    : hal::Object(kName), spec_(vision::defaultTargetSpec()), tracker_(spec_), planner_(spec_) {}
 
 void CognitionObject::setTarget(const vision::TargetSpec& spec, const vision::RoleTable& roles) {
   spec_ = spec;

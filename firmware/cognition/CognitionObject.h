@@ -126,6 +126,9 @@ class CognitionObject : public hal::Object {
   // the body pose from odometry.
   void setAimer(const vision::HeadAimer* a) { aimer_ = a; }
   void setPilot(PilotSeam* p) { pilot_ = p; }
+  bool hasTarget() const { return have_target_; }
+  bool hasPilot() const { return pilot_ != nullptr; }
+  bool hasProjector() const { return projector_ != nullptr; }
   // Floor landmarks (LANDMARK.CFG): segments of the map's colours are
   // projected onto the floor and localise the robot; the Pilot gets each
   // fix.  An empty map turns localisation off (the default).

@@ -105,6 +105,7 @@ class VisionObject : public hal::Object {
 
   // A table the caller keeps alive, or one loaded into the object's own storage.
   void setColorTable(const ColorTable* table) { table_ = table; }
+  const ColorTable* colorTable() const { return table_; }   // null: none, nothing is segmented
   bool loadColorTable(const char* tm_path, const char* col_path, LoadError& err);
   void setCostMeter(CostMeter meter, void* ctx) {
     meter_ = meter;

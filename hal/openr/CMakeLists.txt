@@ -30,7 +30,7 @@ set(openr_out ${CMAKE_BINARY_DIR}/openr)
 # runs once every directory has defined its targets.
 function(hakobu_openr_objects)
   set(libs hakobu_hal hakobu_msg hakobu_config hakobu_log hakobu_vision hakobu_control
-           hakobu_vision_object hakobu_cognition_object hakobu_locomotion_object hakobu_console)
+           hakobu_vision_object hakobu_cognition_object hakobu_locomotion_object hakobu_setup hakobu_console)
   set(lib_sources)
   foreach(lib ${libs})
     if(TARGET ${lib})

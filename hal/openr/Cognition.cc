@@ -19,6 +19,11 @@ class Cognition : public OObject {
     NEW_ALL_SUBJECT_AND_OBSERVER;
     REGISTER_ALL_ENTRY;
     SET_ALL_READY_AND_NOTIFY_ENTRY;
+    // The Pilot, the camera projector, the target spec and the landmark
+    // map from the stick (OPEN-R/MW/DATA: COLOR.COL, TARGET.CFG, LANDMARK.CFG).
+    hakobu::setup::SetupLog log;
+    parts_.setUp(glue_.object, hakobu::setup::kStickDataDir, &log);
+    hakobu::openr::printSetupLog(log);
     return glue_.init(subject, numOfSubject, observer, numOfObserver);
   }
   OStatus DoStart(const OSystemEvent&) override {
@@ -45,4 +50,5 @@ class Cognition : public OObject {
 
  private:
   hakobu::openr::ObjectGlue<hakobu::cognition::CognitionObject> glue_;
+  hakobu::setup::CognitionParts parts_;   // what glue_.object points at: declared after it, destroyed first
 };

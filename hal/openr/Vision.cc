@@ -23,6 +23,10 @@ class Vision : public OObject {
     // messages: a frame waits (bounded) for the sensor frame covering its
     // exposure, so its LineSet carries the head angles at exposure.
     glue_.object.config().sensor_wait_us = hakobu::vision::kSensorWaitUs;
+    // The colour table from the stick (OPEN-R/MW/DATA/COLOR.TM, COLOR.COL).
+    hakobu::setup::SetupLog log;
+    hakobu::setup::setUpVision(glue_.object, hakobu::setup::kStickDataDir, &log);
+    hakobu::openr::printSetupLog(log);
     return glue_.init(subject, numOfSubject, observer, numOfObserver);
   }
   OStatus DoStart(const OSystemEvent&) override {

@@ -6,9 +6,11 @@
 
 #include <OPENR/OPENRAPI.h>
 #include <OPENR/OObject.h>
+#include <OPENR/OSyslog.h>
 
 #include "hal/object.h"
 #include "hal/openr/port_bridge.h"
+#include "firmware/setup/stick_setup.h"
 
 namespace hakobu::openr {
 
@@ -21,6 +23,15 @@ class OpenrClock : public hal::Clock {
     return static_cast<std::uint64_t>(t.seconds) * 1000000u + static_cast<std::uint64_t>(t.useconds);
   }
 };
+
+// What an object read from the stick at start-up, on the robot's console
+// (the wireless console of the WCONSOLE system image, or the serial one).
+inline void printSetupLog(const setup::SetupLog& log) {
+  for (std::size_t i = 0; i < log.size(); ++i) OSYSPRINT(("%s\n", log.line(i)));
+  if (log.errors() > 0)
+    OSYSLOG1((osyslogERROR, "hakobu: %u configuration file(s) failed (above); fix them on the stick (make ms)",
+              static_cast<unsigned>(log.errors())));
+}
 
 template <class HakobuObject>
 class ObjectGlue {

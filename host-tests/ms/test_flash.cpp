@@ -31,7 +31,7 @@ class FlashTest : public ::testing::Test {
     writeGoodTree(dir / "a");
     writeGoodTree(dir / "b");
     writeFile(dir / "b/OPEN-R/MW/DATA/PARAMS.CFG", "max_walk 250\nsafe 150\n");
-    writeFile(dir / "b/OPEN-R/MW/DATA/COLOR.COL", std::string(40000, '\x05'));   // spans clusters
+    writeFile(dir / "b/OPEN-R/MW/DATA/CONSOLE.LOG", std::string(40000, '\x05'));   // spans clusters
     stubs = planStubs(dir / "stubs");
   }
   std::string image(const std::string& name = "ms.img", std::uint64_t mb = 32) {

@@ -1,12 +1,14 @@
 // `hakobu ms` and `make ms` (tools/make-ms.sh) end to end, as a person runs them.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <memory>
 
 #include "host-tests/ms/ms_fixture.h"
 #include "tools/ms/stick.h"
+#include "vision/color_table.h"
 
 namespace hakobu::ms {
 namespace {
@@ -46,12 +48,37 @@ TEST(MsCli, CheckPrintsOneLinePerProblemAndFails) {
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("OPEN-R/MW/CONF/OBJECT.CFG:1: warning: /MS/OPEN-R/MW/OBJS/VISION.BIN"), std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("0 errors, 5 warnings"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 errors, 6 warnings"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("OPEN-R/MW/DATA: warning: no COLOR.TM / COLOR.COL"), std::string::npos) << r.out;
   writeFile(d / "tree/OPEN-R/SYSTEM/CONF/WLANDFLT.TXT", "ESSID=x\nAPMODE=9\n");
   r = hakobu(withStubs({"ms", "check", (d / "tree").string()}, stubs));
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("OPEN-R/SYSTEM/CONF/WLANDFLT.TXT:2: APMODE must be 0 (ad hoc), 1 (access point) or 2 (auto), not '9'\n"),
             std::string::npos)
+      << r.out;
+}
+
+TEST(MsCli, CheckReadsTheConfigurationAsTheObjectsDoAtStartUp) {
+  const fs::path d = freshDir("cli-data");
+  writeGoodTree(d / "tree");
+  const auto stubs = planStubs(d / "stubs");
+  const fs::path data = d / "tree/OPEN-R/MW/DATA";
+  auto table = std::make_unique<vision::ColorTable>();
+  vision::ColorClass cls[4] = {};
+  const char* names[4] = {"unclassified", "pink", "blue", "yellow"};
+  for (int i = 0; i < 4; ++i) std::snprintf(cls[i].name, sizeof cls[i].name, "%s", names[i]);
+  ASSERT_TRUE(table->setClasses(cls, 4));
+  vision::LoadError e;
+  ASSERT_TRUE(table->writeTm((data / "COLOR.TM").string().c_str(), e)) << e.text;
+  ASSERT_TRUE(table->writeCol((data / "COLOR.COL").string().c_str(), e)) << e.text;
+  Ran r = hakobu(withStubs({"ms", "check", (d / "tree").string()}, stubs));
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.find("OPEN-R/MW/DATA"), std::string::npos) << r.out;
+  // A landmark colour the table does not have: named by file and line, and the check fails.
+  writeFile(data / "LANDMARK.CFG", "line pink 0 0 1000 0\nline orange 0 500 1000 500\n");
+  r = hakobu(withStubs({"ms", "check", (d / "tree").string()}, stubs));
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("OPEN-R/MW/DATA: Cognition: OPEN-R/MW/DATA/LANDMARK.CFG:2: colour: \"orange\""), std::string::npos)
       << r.out;
 }
 

@@ -9,6 +9,7 @@
 #include "hal/config/connect_cfg.h"
 #include "hal/config/object_cfg.h"
 #include "hal/config/stub_cfg.h"
+#include "firmware/setup/stick_setup.h"
 #include "tools/ms/names.h"
 #include "tools/ms/wlan.h"
 
@@ -21,6 +22,7 @@ namespace {
 const char* const kObjectCfg = "OPEN-R/MW/CONF/OBJECT.CFG";
 const char* const kConnectCfg = "OPEN-R/MW/CONF/CONNECT.CFG";
 const char* const kObjs = "OPEN-R/MW/OBJS";
+const char* const kData = "OPEN-R/MW/DATA";
 
 bool readFile(const fs::path& p, std::string* out) {
   std::ifstream in(p, std::ios::binary);
@@ -183,6 +185,32 @@ Diags checkTree(const std::string& root_s, const CheckOptions& opt) {
                            std::string(p->object) + "." + p->port + " carries " + svc->port.data + " (" +
                                stub->file + ":" + std::to_string(svc->line) + "), not " + p->data});
         }
+      }
+    }
+  }
+
+  // hakobu's configuration, read by the code the objects run at start-up
+  // (firmware/setup), so a bad file is found here and not on the robot.
+  {
+    const fs::path data = root / kData;
+    const std::string prefix = data.string() + "/";
+    const bool tm = fs::exists(data / setup::kColourTableFile, ec), col = fs::exists(data / setup::kColourClassesFile, ec);
+    if (!tm && !col) {
+      d.push_back(Diag{kData, 0, true,
+                       "no COLOR.TM / COLOR.COL: the robot's Vision object would segment nothing "
+                       "(make ms COLTABLE=FILE.tm COLNAMES=FILE.col)"});
+    } else {
+      auto vision_object = std::make_unique<vision::VisionObject>();
+      auto cognition_object = std::make_unique<cognition::CognitionObject>();
+      auto parts = std::make_unique<setup::CognitionParts>();
+      setup::SetupLog log;
+      setup::setUpVision(*vision_object, data.string().c_str(), &log);
+      parts->setUp(*cognition_object, data.string().c_str(), &log);
+      for (std::size_t i = 0; i < log.size(); ++i) {
+        if (!log.isError(i)) continue;
+        std::string m = log.line(i);
+        for (std::size_t at; (at = m.find(prefix)) != std::string::npos;) m.replace(at, prefix.size(), std::string(kData) + "/");
+        d.push_back(Diag{kData, 0, false, m});
       }
     }
   }

@@ -20,11 +20,10 @@ Stack::Stack(const StackOptions& o) : legged_walkcal_path_(o.legged_walkcal_path
   vision::SpecError se;
   if (!o.target_spec_path.empty()) {
     if (!vision::loadTargetSpec(o.target_spec_path.c_str(), &spec, &se)) throw std::runtime_error(se.text);
+  } else if (o.target_spec_json.empty()) {
+    spec = vision::defaultTargetSpec();   // what the robot assumes without a TARGET.CFG
   } else {
-    const std::string& j = o.target_spec_json.empty()
-                               ? std::string("{\"height_mm\":90,\"front\":\"pink\",\"back\":\"blue\",\"side\":\"yellow\","
-                                             "\"tape_width_mm\":20,\"end_inset_mm\":10,\"edge_inset_mm\":5}")
-                               : o.target_spec_json;
+    const std::string& j = o.target_spec_json;
     if (!vision::parseTargetSpec(j.data(), j.size(), "<scenario target>", &spec, &se)) throw std::runtime_error(se.text);
   }
   // The colour roles: the spec's names against the table's class names.
