@@ -7,11 +7,12 @@
 #   WLAN=FILE                    network settings file (KEY=VALUE, as WLANDFLT.TXT)
 #   ESSID= HOSTNAME= WEPKEY= APMODE= CHANNEL= IP= NETMASK= GATEWAY= DNS=
 #                                the same on the command line (IP= means no DHCP)
-#   COLTABLE=FILE.tm COLNAMES=FILE.col TARGET=FILE LANDMARKS=FILE
+#   COLTABLE=FILE.tm COLNAMES=FILE.col TARGET=FILE LANDMARKS=FILE WALKCAL=FILE
 #                                hakobu's own configuration (firmware/setup/stick_setup.h):
 #                                the colour table and its classes (default: the shared
 #                                ERS-7 table when ../shared/data has it), the target spec
-#                                (default: the built-in one), the floor landmark map
+#                                (default: the built-in one), the floor landmark map, the
+#                                robot's walk calibration table (all axes measured)
 #   OPENRSDK_ROOT=DIR            an installed OPEN-R SDK (objects and system files)
 # The tree: OUT/OPEN-R/MW/CONF/{OBJECT,CONNECT}.CFG (MS/, the files the host
 # runtime reads too), OUT/OPEN-R/MW/OBJS/*.BIN (SDK builds only),
@@ -101,6 +102,7 @@ copy_conf COLTABLE COLOR.TM "colour table"
 copy_conf COLNAMES COLOR.COL "colour classes"
 copy_conf TARGET TARGET.CFG "target specification"
 copy_conf LANDMARKS LANDMARK.CFG "floor landmarks"
+copy_conf WALKCAL WALKCAL.TXT "walk calibration"
 rmdir "$OUT/OPEN-R/MW/DATA" 2>/dev/null || true
 rmdir "$OUT/OPEN-R/MW/OBJS" 2>/dev/null || true
 rmdir "$OUT/OPEN-R/SYSTEM/CONF" "$OUT/OPEN-R/SYSTEM" 2>/dev/null || true

@@ -74,6 +74,8 @@ class LocomotionObject : public hal::Object {
   // A walk calibration: odometry uses it; with compensate, the walk is
   // commanded so that it achieves what the executor asks.
   void setCalibration(const control::WalkCalibration& cal, bool compensate);
+  const control::WalkCalibration& calibration() const { return calibration_; }
+  bool compensating() const { return compensate_; }
 
   // Defined here, not in the .cpp: the class then has no key function, so
   // code built with RTTI (the tests under UBSan) gets its typeinfo too.

@@ -60,6 +60,45 @@ bool setUpVision(vision::VisionObject& object, const char* dir, SetupLog* log) {
   return true;
 }
 
+bool setUpLocomotion(locomotion::LocomotionObject& object, const char* dir, SetupLog* log) {
+  char path[160];
+  if (!stickPath(dir, kWalkCalFile, path, sizeof path, log)) return false;
+  std::FILE* f = std::fopen(path, "rb");
+  if (!f) {
+    log->add("Locomotion: no %s: the walk as commanded (no calibration)", path);
+    return true;
+  }
+  // Start-up only: static buffers, one byte more than the largest table.
+  static char text[32769];
+  static control::WalkCalSample samples[512];
+  const std::size_t len = std::fread(text, 1, sizeof text, f);
+  std::fclose(f);
+  if (len == sizeof text) {
+    log->error("Locomotion: %s: larger than %zu bytes: not a walk calibration table; the walk as commanded", path,
+               sizeof text - 1);
+    return false;
+  }
+  const std::uint8_t all = control::axisBit(control::kAxisForward) | control::axisBit(control::kAxisStrafe) |
+                           control::axisBit(control::kAxisTurn);
+  std::size_t n = 0;
+  control::WalkCalError err;
+  if (!control::parseWalkCal(text, len, path, all, samples, sizeof samples / sizeof samples[0], &n, &err)) {
+    log->error("Locomotion: %s; the walk as commanded", err.text);
+    return false;
+  }
+  control::WalkCalibration cal;
+  control::WalkCalFitReport rep;
+  if (!cal.fit(samples, n, &rep)) {
+    log->error("Locomotion: %s: %zu rows: too few to fit a walk calibration (%d per axis); the walk as commanded", path,
+               n, control::WalkCalibration::kFeatures);
+    return false;
+  }
+  object.setCalibration(cal, true);
+  log->add("Locomotion: walk calibration from %s (%zu rows; forward residual %.1f mm/s, turn %.3f rad/s)", path, n,
+           rep.rms_calibrated[control::kAxisForward], rep.rms_calibrated[control::kAxisTurn]);
+  return true;
+}
+
 bool CognitionParts::setUp(cognition::CognitionObject& object, const char* dir, SetupLog* log) {
   object.setPilot(&pilot);
   object.setProjector(&projector);

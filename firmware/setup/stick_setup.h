@@ -7,6 +7,9 @@
 //   COLOR.COL     its class list (.col)                     Vision, Cognition: required
 //   TARGET.CFG    the target spec (vision/target_spec.h)    Cognition: absent -> defaultTargetSpec()
 //   LANDMARK.CFG  floor landmarks (vision/landmarks.h)      Cognition: absent -> no localisation
+//   WALKCAL.TXT   this robot's walk calibration: walkcal   Locomotion: absent -> the walk as commanded
+//                 rows, every axis measured (control/walk_calibration.h;
+//                 `hakobu walk measure` writes such tables)
 //
 // A file that is there but bad is an error naming the file, the line and
 // the field; the object then starts without that part (Vision segments
@@ -16,6 +19,7 @@
 //
 //   setup::SetupLog log;
 //   setup::setUpVision(vision_object, setup::kStickDataDir, &log);
+//   setup::setUpLocomotion(locomotion_object, setup::kStickDataDir, &log);
 //   setup::CognitionParts parts;     // lives as long as the object
 //   parts.setUp(cognition_object, setup::kStickDataDir, &log);
 //
@@ -27,6 +31,7 @@
 
 #include "firmware/cognition/CognitionObject.h"
 #include "firmware/cognition/PilotAdapter.h"
+#include "firmware/locomotion/LocomotionObject.h"
 #include "firmware/vision/VisionObject.h"
 #include "vision/color_table.h"
 #include "vision/landmarks.h"
@@ -40,6 +45,7 @@ constexpr const char* kColourTableFile = "COLOR.TM";
 constexpr const char* kColourClassesFile = "COLOR.COL";
 constexpr const char* kTargetFile = "TARGET.CFG";
 constexpr const char* kLandmarkFile = "LANDMARK.CFG";
+constexpr const char* kWalkCalFile = "WALKCAL.TXT";
 
 // The lines a set-up wrote, oldest first; a full log keeps its first lines.
 class SetupLog {
@@ -67,6 +73,12 @@ bool stickPath(const char* dir, const char* name, char* out, std::size_t cap, Se
 // Loads COLOR.TM and COLOR.COL into the object's own table.  False when
 // either is missing or bad (the object keeps no table).
 bool setUpVision(vision::VisionObject& object, const char* dir, SetupLog* log);
+
+// Fits WALKCAL.TXT and gives the object the calibration, compensated (the
+// walk is commanded so that it achieves what was asked; odometry through
+// it).  Absent: true, the walk as commanded.  Bad or too few rows to fit:
+// false, the walk as commanded.
+bool setUpLocomotion(locomotion::LocomotionObject& object, const char* dir, SetupLog* log);
 
 // The parts the cognition object points at (it keeps pointers, so they
 // live as long as the object does): the Pilot behind its seam, the ERS-7

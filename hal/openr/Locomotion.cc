@@ -19,6 +19,10 @@ class Locomotion : public OObject {
     NEW_ALL_SUBJECT_AND_OBSERVER;
     REGISTER_ALL_ENTRY;
     SET_ALL_READY_AND_NOTIFY_ENTRY;
+    // This robot's walk calibration from the stick (OPEN-R/MW/DATA/WALKCAL.TXT).
+    hakobu::setup::SetupLog log;
+    hakobu::setup::setUpLocomotion(glue_.object, hakobu::setup::kStickDataDir, &log);
+    hakobu::openr::printSetupLog(log);
     return glue_.init(subject, numOfSubject, observer, numOfObserver);
   }
   OStatus DoStart(const OSystemEvent&) override {

@@ -21,7 +21,7 @@ class StickSetup : public ::testing::Test {
   void SetUp() override {
     dir_ = ::testing::TempDir() + "hakobu_stick_" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
     ::mkdir(dir_.c_str(), 0755);   // exists already when a test runs twice
-    for (const char* f : {kColourTableFile, kColourClassesFile, kTargetFile, kLandmarkFile})
+    for (const char* f : {kColourTableFile, kColourClassesFile, kTargetFile, kLandmarkFile, kWalkCalFile})
       std::remove((dir_ + "/" + f).c_str());
   }
   void write(const char* name, const std::string& text) {
@@ -155,6 +155,55 @@ TEST_F(StickSetup, ABadLandmarkMapIsNamedByLineAndTheTargetStillLoads) {
   EXPECT_TRUE(parts->landmarks.empty());
   EXPECT_NE(logText(log).find("LANDMARK.CFG:2: colour: \"purple\""), std::string::npos) << logText(log);
   EXPECT_EQ(log.errors(), 1u);
+}
+
+// Walkcal rows (measured forward, strafe, turn, then commanded) of a walk
+// that reaches 90 % forward, 85 % backward, 80 % sideways, 110 % of a turn.
+std::string walkcalRows(double forward_gain) {
+  std::string t;
+  char row[128];
+  for (double vx : {-150.0, -75.0, 0.0, 75.0, 150.0})
+    for (double vy : {-100.0, 0.0, 100.0})
+      for (double w : {-1.0, 0.0, 1.0}) {
+        const double fx = vx > 0 ? forward_gain * vx : 0.85 * vx;
+        std::snprintf(row, sizeof row, "%.3f %.3f %.4f %.1f %.1f %.2f\n", fx, 0.8 * vy, 1.1 * w, vx, vy, w);
+        t += row;
+      }
+  return t;
+}
+
+TEST_F(StickSetup, TheLocomotionObjectWalksWithTheSticksCalibration) {
+  locomotion::LocomotionObject loco;
+  SetupLog log;
+  ASSERT_TRUE(setUpLocomotion(loco, dir_.c_str(), &log)) << logText(log);
+  EXPECT_TRUE(loco.calibration().isIdentity());
+  EXPECT_FALSE(loco.compensating());
+  EXPECT_NE(logText(log).find("no " + dir_ + "/WALKCAL.TXT: the walk as commanded"), std::string::npos) << logText(log);
+  write(kWalkCalFile, walkcalRows(0.9));
+  SetupLog log2;
+  ASSERT_TRUE(setUpLocomotion(loco, dir_.c_str(), &log2)) << logText(log2);
+  EXPECT_TRUE(loco.compensating());
+  const control::WalkVelocity v = loco.calibration().predict(control::WalkVelocity{100.0, 50.0, 0.5});
+  EXPECT_NEAR(v.vx_mm_s, 90.0, 2.0);
+  EXPECT_NEAR(v.vy_mm_s, 40.0, 1.5);
+  EXPECT_NEAR(v.omega_rad_s, 0.55, 0.02);
+  EXPECT_NE(logText(log2).find("walk calibration from " + dir_ + "/WALKCAL.TXT (45 rows"), std::string::npos)
+      << logText(log2);
+}
+
+TEST_F(StickSetup, ABadWalkCalibrationIsNamedByLineAndTheWalkIsAsCommanded) {
+  write(kWalkCalFile, "90 0 0 100 0 0\n45 0 0 50 0 x\n");
+  locomotion::LocomotionObject loco;
+  SetupLog log;
+  EXPECT_FALSE(setUpLocomotion(loco, dir_.c_str(), &log));
+  EXPECT_TRUE(loco.calibration().isIdentity());
+  EXPECT_NE(logText(log).find("WALKCAL.TXT:2: field 6"), std::string::npos) << logText(log);
+  // Good rows, too few to fit.
+  write(kWalkCalFile, "90 0 0 100 0 0\n45 0 0 50 0 0\n");
+  SetupLog log2;
+  EXPECT_FALSE(setUpLocomotion(loco, dir_.c_str(), &log2));
+  EXPECT_TRUE(loco.calibration().isIdentity());
+  EXPECT_NE(logText(log2).find("2 rows: too few to fit"), std::string::npos) << logText(log2);
 }
 
 TEST(SetupLogTest, KeepsItsFirstLinesWhenFull) {

@@ -195,6 +195,9 @@ Diags checkTree(const std::string& root_s, const CheckOptions& opt) {
     const fs::path data = root / kData;
     const std::string prefix = data.string() + "/";
     const bool tm = fs::exists(data / setup::kColourTableFile, ec), col = fs::exists(data / setup::kColourClassesFile, ec);
+    setup::SetupLog log;
+    auto locomotion_object = std::make_unique<locomotion::LocomotionObject>();
+    setup::setUpLocomotion(*locomotion_object, data.string().c_str(), &log);
     if (!tm && !col) {
       d.push_back(Diag{kData, 0, true,
                        "no COLOR.TM / COLOR.COL: the robot's Vision object would segment nothing "
@@ -203,15 +206,14 @@ Diags checkTree(const std::string& root_s, const CheckOptions& opt) {
       auto vision_object = std::make_unique<vision::VisionObject>();
       auto cognition_object = std::make_unique<cognition::CognitionObject>();
       auto parts = std::make_unique<setup::CognitionParts>();
-      setup::SetupLog log;
       setup::setUpVision(*vision_object, data.string().c_str(), &log);
       parts->setUp(*cognition_object, data.string().c_str(), &log);
-      for (std::size_t i = 0; i < log.size(); ++i) {
-        if (!log.isError(i)) continue;
-        std::string m = log.line(i);
-        for (std::size_t at; (at = m.find(prefix)) != std::string::npos;) m.replace(at, prefix.size(), std::string(kData) + "/");
-        d.push_back(Diag{kData, 0, false, m});
-      }
+    }
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      if (!log.isError(i)) continue;
+      std::string m = log.line(i);
+      for (std::size_t at; (at = m.find(prefix)) != std::string::npos;) m.replace(at, prefix.size(), std::string(kData) + "/");
+      d.push_back(Diag{kData, 0, false, m});
     }
   }
 

@@ -5,7 +5,7 @@
 // that the objects' stub.cfgs declare, with the same data name; the WLAN
 // settings are valid; the whole fits the stick; no flash was left half done;
 // hakobu's configuration in OPEN-R/MW/DATA (COLOR.TM, COLOR.COL, TARGET.CFG,
-// LANDMARK.CFG) loads as the objects load it at start-up (firmware/setup).
+// LANDMARK.CFG, WALKCAL.TXT) loads as the objects load it at start-up (firmware/setup).
 // A tree built without the OPEN-R SDK has no .BIN or system files: those
 // are warnings (they fail nothing on their own).
 #pragma once
