@@ -33,12 +33,13 @@
 
 namespace hakobu::control {
 
-// The thesis' first implementation (used when a request field is 0).
-constexpr float kDefaultSafeDistanceMm = 300.0f;   // from the box OUTLINE
-constexpr float kDefaultSubtendAngleRad = 0.2f;
-constexpr float kDefaultApproachAngleRad = 0.1f;
-constexpr float kDefaultMaxWalkMm = 200.0f;        // walked before re-modelling
-constexpr std::uint8_t kDefaultMaxRetries = 3;
+// The thesis' first implementation (used when a request field is 0;
+// firmware/msg/PilotRequest.h, where the console reads them too).
+constexpr float kDefaultSafeDistanceMm = msg::kPilotDefaultSafeDistanceMm;
+constexpr float kDefaultSubtendAngleRad = msg::kPilotDefaultSubtendAngleRad;
+constexpr float kDefaultApproachAngleRad = msg::kPilotDefaultApproachAngleRad;
+constexpr float kDefaultMaxWalkMm = msg::kPilotDefaultMaxWalkMm;
+constexpr std::uint8_t kDefaultMaxRetries = msg::kPilotDefaultMaxRetries;
 
 // A request of `kind` with every field at its default: goal at the box's
 // back facing it, reacquire by head scan then body turn, no time limit.
@@ -54,7 +55,7 @@ struct PilotTuning {
   double arrive_rad = 0.05;            // goto: heading tolerance (rad)
   double push_start_mm = 30.0;         // push: start pose tolerance (mm)
   double push_start_rad = 0.08;
-  double standoff_mm = 60.0;           // chest to face at a push start (mm)
+  double standoff_mm = msg::kPilotDefaultStandoffMm;   // chest to face at a push start (mm)
   double pose_tolerance_mm = 25.0;     // PushToPose: stop within (mm)
   double pose_tolerance_rad = 0.06;    // (rad)
   // Pushing under visual feedback: models taken with the chest at the box

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "hal/ers7/robot.h"
+
 namespace hakobu::console {
 
 namespace {
@@ -123,13 +125,16 @@ const Console::Spec Console::kSpecs[] = {
 
 Console::Console()
     : params_{
-          {"safe_distance", "mm", 150.0f, 50.0f, 1000.0f, false,
+          // The Pilot's own defaults (firmware/msg/PilotRequest.h): what `hakobu eval` measured.
+          {"safe_distance", "mm", msg::kPilotDefaultSafeDistanceMm, 50.0f, 1000.0f, false,
            "clearance kept from the box outline while circling"},
-          {"subtend_angle", "deg", 20.0f, 1.0f, 90.0f, false, "step around the box per move"},
-          {"approach_angle", "deg", 15.0f, 1.0f, 90.0f, false,
+          {"subtend_angle", "deg", msg::kPilotDefaultSubtendAngleRad / kDegToRad, 1.0f, 90.0f, false,
+           "step around the box per move"},
+          {"approach_angle", "deg", msg::kPilotDefaultApproachAngleRad / kDegToRad, 1.0f, 90.0f, false,
            "bearing error below which the robot walks straight to the goal"},
-          {"max_walk", "mm", 300.0f, 50.0f, 2000.0f, false, "walked before re-modelling"},
-          {"max_retries", "", 3.0f, 0.0f, 20.0f, true, "re-acquisition and push retries"},
+          {"max_walk", "mm", msg::kPilotDefaultMaxWalkMm, 50.0f, 2000.0f, false, "walked before re-modelling"},
+          {"max_retries", "", static_cast<float>(msg::kPilotDefaultMaxRetries), 0.0f, 20.0f, true,
+           "re-acquisition and push retries"},
           {"time_limit", "s", 120.0f, 0.0f, 3600.0f, false, "per request, 0 none"},
           {"reacquire", "", 1.0f, 0.0f, 2.0f, true,
            "after moving: 0 head scan, 1 head scan then turn, 2 none"},
@@ -453,7 +458,9 @@ void Console::cmdGoto(int s, const Args& a) {
       say(s, "error: goto %s: no box model yet, so the side is unknown; 'look' first or give X Y", side);
       return;
     }
-    const float safe = params_[kSafeDistance].value;
+    // As the Pilot's own goal at the back: the chest kPilotDefaultStandoffMm
+    // from the face (the safe distance is the clearance kept while circling).
+    const float safe = static_cast<float>(ers7::kFootprintFront) + msg::kPilotDefaultStandoffMm;
     const float len = target_.length_mm, wid = target_.width_mm;
     if (!std::isfinite(len) || !std::isfinite(wid) || !(len > 0.0f) || !(wid > 0.0f) ||
         len * 0.5f + safe > kMaxGoalMm || wid * 0.5f + safe > kMaxGoalMm) {

@@ -6,6 +6,16 @@
 
 namespace hakobu::msg {
 
+// The defaults of the thesis' first implementation, for fields given as 0
+// (control::makePilotRequest fills them in, the console starts from them,
+// and `hakobu eval` measures with them).
+constexpr float kPilotDefaultSafeDistanceMm = 300.0f;    // clearance from the box OUTLINE while circling
+constexpr float kPilotDefaultSubtendAngleRad = 0.2f;     // step around the box per move
+constexpr float kPilotDefaultApproachAngleRad = 0.1f;    // walk straight to the goal below this bearing error
+constexpr float kPilotDefaultMaxWalkMm = 200.0f;         // walked before re-modelling
+constexpr std::uint8_t kPilotDefaultMaxRetries = 3;
+constexpr float kPilotDefaultStandoffMm = 60.0f;         // chest to face at a goal beside a face
+
 struct PilotRequest {
   enum Kind : std::uint8_t { kGotoTarget = 0, kPushTarget = 1, kPushToPose = 2, kStop = 3, kLook = 4 };
   enum Reacquire : std::uint8_t { kHeadScan = 0, kHeadScanThenTurn = 1, kNone = 2 };

@@ -1,6 +1,6 @@
 # The debug console: language tests (portable: host, ASan, qemu) and TCP tests
 # over loopback, including the real telnet client driven by expect (host).
-hakobu_portable_test(test_console SOURCES test_console.cpp DEPS hakobu_console)
+hakobu_portable_test(test_console SOURCES test_console.cpp DEPS hakobu_console hakobu_control)
 
 if(NOT HAKOBU_TARGET)
   # hal/host/tcp_console.cpp is part of hakobu_host where that library exists.

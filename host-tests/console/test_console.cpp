@@ -9,6 +9,7 @@
 #include <cstring>
 #include <string>
 
+#include "control/pilot.h"
 #include "firmware/console/ConsoleObject.h"
 #include "firmware/console/console.h"
 #include "firmware/console/line_editor.h"
@@ -157,7 +158,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "log start", "seg", "help fly", "status all", "quit now", "auth",
                       "auth a b"));
 
-TEST_F(ConsoleTest, GotoSideUsesTheModelAndSafeDistance) {
+TEST_F(ConsoleTest, GotoSideStandsTheChestAtTheFaceAndSendsThePilotsDefaults) {
   EXPECT_EQ(last("goto back").rfind("error: goto back: no box model", 0), 0u);
   console.onTarget(box());
   EXPECT_EQ(last("goto back").rfind("ok: request 1 goto back", 0), 0u);
@@ -166,11 +167,18 @@ TEST_F(ConsoleTest, GotoSideUsesTheModelAndSafeDistance) {
   const msg::PilotRequest& r = sink.sent[0];
   EXPECT_EQ(r.kind, msg::PilotRequest::kGotoTarget);
   EXPECT_EQ(r.request_id, 1u);
-  EXPECT_FLOAT_EQ(r.goal_x_mm, -(100.0f + 150.0f));
+  // The chest 60 mm from the face, as the Pilot's own goal at the back (control::backGoalX).
+  EXPECT_FLOAT_EQ(r.goal_x_mm, control::backGoalX(200.0f, 60.0f));
   EXPECT_FLOAT_EQ(r.goal_y_mm, 0.0f);
   EXPECT_TRUE(std::isnan(r.goal_theta_rad));
-  EXPECT_FLOAT_EQ(r.safe_distance_mm, 150.0f);
-  EXPECT_FLOAT_EQ(sink.sent[1].goal_y_mm, 200.0f + 150.0f);
+  EXPECT_FLOAT_EQ(sink.sent[1].goal_y_mm, 200.0f + 120.0f + 60.0f);
+  // The request fields the evaluation measured (control::makePilotRequest).
+  const msg::PilotRequest d = control::makePilotRequest(msg::PilotRequest::kGotoTarget, 1);
+  EXPECT_FLOAT_EQ(r.safe_distance_mm, d.safe_distance_mm);
+  EXPECT_FLOAT_EQ(r.subtend_angle_rad, d.subtend_angle_rad);
+  EXPECT_FLOAT_EQ(r.approach_angle_rad, d.approach_angle_rad);
+  EXPECT_FLOAT_EQ(r.max_walk_mm, d.max_walk_mm);
+  EXPECT_EQ(r.max_retries, d.max_retries);
 }
 
 // Regression (fuzz_console): a model with a NaN, infinite or absurd size
