@@ -260,6 +260,15 @@ bool ColorTable::checkCells(const char* tm_file, const char* col_file, LoadError
 }
 
 bool ColorTable::load(const char* tm_path, const char* col_path, LoadError& err) {
+  // Into a scratch table first: a load that fails part way (a good .tm, a
+  // bad .col) leaves this table as it was.  Start-up only, so static.
+  static ColorTable scratch;
+  if (!scratch.loadFiles(tm_path, col_path, err)) return false;
+  *this = scratch;
+  return true;
+}
+
+bool ColorTable::loadFiles(const char* tm_path, const char* col_path, LoadError& err) {
   // Loading happens at start-up, not per frame: a static buffer one byte
   // larger than the largest valid file tells "oversized" apart.
   static std::uint8_t buffer[kHeaderMax + kCells + 1];

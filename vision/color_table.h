@@ -67,7 +67,8 @@ class ColorTable {
   // Every cell must name a class of the .col list.
   bool checkCells(const char* tm_file, const char* col_file, LoadError& err) const;
 
-  // Reads both files (stdio) and checks them against each other.
+  // Reads both files (stdio) and checks them against each other; when
+  // anything fails the table is left as it was.
   bool load(const char* tm_path, const char* col_path, LoadError& err);
 
   // Writes the table in YUV'8 order; the .col list.  False on an I/O error.
@@ -75,6 +76,7 @@ class ColorTable {
   bool writeCol(const char* path, LoadError& err) const;
 
  private:
+  bool loadFiles(const char* tm_path, const char* col_path, LoadError& err);   // in place
   std::uint8_t cells_[kCells] = {};
   ColorClass classes_[kMaxClasses] = {};
   int num_classes_ = 0;

@@ -77,6 +77,31 @@ TEST_F(StickSetup, AMissingOrBadColourTableIsNamedAndNoTableIsUsed) {
   EXPECT_EQ(log2.errors(), 1u);
 }
 
+TEST_F(StickSetup, AFailedReloadLeavesTheTableItHad) {
+  writeTable();
+  vision::VisionObject vision;
+  SetupLog log;
+  ASSERT_TRUE(setUpVision(vision, dir_.c_str(), &log)) << logText(log);
+  // A good .tm with every cell orange, then a .col that fails on its last line.
+  auto t = std::make_unique<vision::ColorTable>();
+  vision::ColorClass cls[2] = {};
+  std::snprintf(cls[0].name, sizeof cls[0].name, "unclassified");
+  std::snprintf(cls[1].name, sizeof cls[1].name, "orange");
+  ASSERT_TRUE(t->setClasses(cls, 2));
+  for (std::size_t i = 0; i < vision::ColorTable::kCells; ++i) t->cells()[i] = 1;
+  vision::LoadError e;
+  ASSERT_TRUE(t->writeTm((dir_ + "/" + kColourTableFile).c_str(), e)) << e.text;
+  write(kColourClassesFile, "0 (0 0 0) \"unclassified\" 0 0.5\n1 (255 128 0) \"orange\" 10 0.5\n2 (1 2 3) \"x\" y 0.5\n");
+  SetupLog log2;
+  EXPECT_FALSE(setUpVision(vision, dir_.c_str(), &log2));
+  ASSERT_NE(vision.colorTable(), nullptr);
+  EXPECT_EQ(vision.colorTable()->lookup(120, 200, 220), 2);
+  EXPECT_EQ(vision.colorTable()->lookup(120, 100, 100), 0);
+  EXPECT_EQ(vision.colorTable()->numClasses(), 5);
+  EXPECT_STREQ(vision.colorTable()->colorClass(2).name, "pink");
+  EXPECT_NE(logText(log2).find("COLOR.COL:3: field 4 (minArea) is not a number"), std::string::npos) << logText(log2);
+}
+
 TEST_F(StickSetup, WithoutATargetFileCognitionRunsTheDefaultTargetAndThePilot) {
   writeTable();
   cognition::CognitionObject cog;
