@@ -53,7 +53,8 @@ bool setUpVision(vision::VisionObject& object, const char* dir, SetupLog* log) {
     return false;
   vision::LoadError err;
   if (!object.loadColorTable(tm, col, err)) {
-    log->error("Vision: %s; no colour table, nothing is segmented", err.text);
+    log->error("Vision: %s; %s", err.text,
+               object.colorTable() ? "the table it had is kept" : "no colour table, nothing is segmented");
     return false;
   }
   log->add("Vision: colour table %s, %s", tm, col);

@@ -99,7 +99,9 @@ TEST_F(StickSetup, AFailedReloadLeavesTheTableItHad) {
   EXPECT_EQ(vision.colorTable()->lookup(120, 100, 100), 0);
   EXPECT_EQ(vision.colorTable()->numClasses(), 5);
   EXPECT_STREQ(vision.colorTable()->colorClass(2).name, "pink");
-  EXPECT_NE(logText(log2).find("COLOR.COL:3: field 4 (minArea) is not a number"), std::string::npos) << logText(log2);
+  EXPECT_NE(logText(log2).find("COLOR.COL:3: field 4 (minArea) is not a number; the table it had is kept"),
+            std::string::npos)
+      << logText(log2);
 }
 
 TEST_F(StickSetup, WithoutATargetFileCognitionRunsTheDefaultTargetAndThePilot) {
