@@ -219,4 +219,36 @@ WalkVelocity WalkCalibration::commandFor(const WalkVelocity& d) const {
   return {best[0], best[1], best[2]};
 }
 
+bool loadWalkCalTable(const char* path, WalkCalibration* out, WalkCalFitReport* report, std::size_t* rows,
+                      WalkCalError* err) {
+  *rows = 0;
+  std::FILE* f = std::fopen(path, "rb");
+  if (!f) {
+    std::snprintf(err->text, sizeof err->text, "%s: cannot read the walk calibration table", path);
+    return false;
+  }
+  // One byte more than the largest table tells "too large" apart.
+  static char text[kMaxTableBytes + 1];
+  static WalkCalSample samples[kMaxTableRows];
+  const std::size_t len = std::fread(text, 1, sizeof text, f);
+  std::fclose(f);
+  if (len == sizeof text) {
+    std::snprintf(err->text, sizeof err->text, "%s: larger than %zu bytes: not a walk calibration table", path,
+                  kMaxTableBytes);
+    return false;
+  }
+  const std::uint8_t all = axisBit(kAxisForward) | axisBit(kAxisStrafe) | axisBit(kAxisTurn);
+  if (!parseWalkCal(text, len, path, all, samples, kMaxTableRows, rows, err)) return false;
+  WalkCalibration cal;
+  WalkCalFitReport rep;
+  if (!cal.fit(samples, *rows, &rep)) {
+    std::snprintf(err->text, sizeof err->text, "%s: %zu rows: too few to fit a walk calibration (%d per axis needed)",
+                  path, *rows, WalkCalibration::kFeatures);
+    return false;
+  }
+  *out = cal;
+  if (report) *report = rep;
+  return true;
+}
+
 }  // namespace hakobu::control

@@ -75,4 +75,16 @@ class WalkCalibration {
   double gain_[kNumWalkAxes][kFeatures];
 };
 
+// Reads and fits a walkcal table in which every axis was measured (as
+// `hakobu walk measure` writes, whatever the file is called): what the
+// Locomotion object loads from the stick and the simulator's legged mode
+// from the host.  At most kMaxTableRows rows in kMaxTableBytes.  False with
+// err naming the file (and line and field) when it cannot be read, is bad
+// or has too few rows to fit; *rows: the rows read.  Start-up only: static
+// buffers, not reentrant.
+constexpr std::size_t kMaxTableRows = 512;
+constexpr std::size_t kMaxTableBytes = 65536;
+bool loadWalkCalTable(const char* path, WalkCalibration* out, WalkCalFitReport* report, std::size_t* rows,
+                      WalkCalError* err);
+
 }  // namespace hakobu::control

@@ -64,34 +64,16 @@ bool setUpVision(vision::VisionObject& object, const char* dir, SetupLog* log) {
 bool setUpLocomotion(locomotion::LocomotionObject& object, const char* dir, SetupLog* log) {
   char path[160];
   if (!stickPath(dir, kWalkCalFile, path, sizeof path, log)) return false;
-  std::FILE* f = std::fopen(path, "rb");
-  if (!f) {
+  if (!present(path)) {
     log->add("Locomotion: no %s: the walk as commanded (no calibration)", path);
     return true;
   }
-  // Start-up only: static buffers, one byte more than the largest table.
-  static char text[32769];
-  static control::WalkCalSample samples[512];
-  const std::size_t len = std::fread(text, 1, sizeof text, f);
-  std::fclose(f);
-  if (len == sizeof text) {
-    log->error("Locomotion: %s: larger than %zu bytes: not a walk calibration table; the walk as commanded", path,
-               sizeof text - 1);
-    return false;
-  }
-  const std::uint8_t all = control::axisBit(control::kAxisForward) | control::axisBit(control::kAxisStrafe) |
-                           control::axisBit(control::kAxisTurn);
-  std::size_t n = 0;
-  control::WalkCalError err;
-  if (!control::parseWalkCal(text, len, path, all, samples, sizeof samples / sizeof samples[0], &n, &err)) {
-    log->error("Locomotion: %s; the walk as commanded", err.text);
-    return false;
-  }
   control::WalkCalibration cal;
   control::WalkCalFitReport rep;
-  if (!cal.fit(samples, n, &rep)) {
-    log->error("Locomotion: %s: %zu rows: too few to fit a walk calibration (%d per axis); the walk as commanded", path,
-               n, control::WalkCalibration::kFeatures);
+  std::size_t n = 0;
+  control::WalkCalError err;
+  if (!control::loadWalkCalTable(path, &cal, &rep, &n, &err)) {
+    log->error("Locomotion: %s; the walk as commanded", err.text);
     return false;
   }
   object.setCalibration(cal, true);
@@ -103,7 +85,6 @@ bool setUpLocomotion(locomotion::LocomotionObject& object, const char* dir, Setu
 bool CognitionParts::setUp(cognition::CognitionObject& object, const char* dir, SetupLog* log) {
   object.setPilot(&pilot);
   object.setProjector(&projector);
-  have_target = false;
   bool ok = true;
   char col[160], target[160], marks[160];
   if (!stickPath(dir, kColourClassesFile, col, sizeof col, log) || !stickPath(dir, kTargetFile, target, sizeof target, log) ||
@@ -132,7 +113,6 @@ bool CognitionParts::setUp(cognition::CognitionObject& object, const char* dir, 
   if (ok) {
     if (vision::bindRoles(spec, names, num_names, col, &roles, &se)) {
       object.setTarget(spec, roles);
-      have_target = true;
       log->add("Cognition: target %.0f mm high, front %s, back %s, side %s", static_cast<double>(spec.height_mm),
                spec.front, spec.back, spec.side);
     } else {

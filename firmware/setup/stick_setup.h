@@ -91,7 +91,6 @@ struct CognitionParts {
   vision::LandmarkMap landmarks{};
   vision::ColorClass classes[vision::ColorTable::kMaxClasses] = {};
   int num_classes = 0;
-  bool have_target = false;
 
   // Reads COLOR.COL, TARGET.CFG (or the default spec) and LANDMARK.CFG
   // from dir and hands the object what loaded.  The Pilot and the

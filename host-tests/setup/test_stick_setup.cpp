@@ -157,7 +157,6 @@ TEST_F(StickSetup, ABadTargetFileIsNamedAndTheBoxIsNotModelledWithAGuess) {
   SetupLog log;
   EXPECT_FALSE(parts->setUp(cog, dir_.c_str(), &log));
   EXPECT_FALSE(cog.hasTarget());
-  EXPECT_FALSE(parts->have_target);
   EXPECT_TRUE(cog.hasPilot());   // the Pilot still answers requests (they fail: no model)
   EXPECT_NE(logText(log).find("\"front\": colour \"purple\" is not a class in " + dir_ + "/COLOR.COL"),
             std::string::npos)

@@ -2,8 +2,6 @@
 
 #include <cmath>
 #include <ctime>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -101,25 +99,11 @@ bool writeLeggedCalibrationTable(const std::string& path, const std::vector<Legg
 }
 
 control::WalkCalibration loadLeggedCalibration(const std::string& path, control::WalkCalFitReport* report) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot read the legged walk calibration table");
-  std::ostringstream text;
-  text << f.rdbuf();
-  const std::string t = text.str();
   // Every axis is measured in the legged mode's tables, whatever the file is called.
-  const std::uint8_t all = control::axisBit(control::kAxisForward) | control::axisBit(control::kAxisStrafe) |
-                           control::axisBit(control::kAxisTurn);
-  std::vector<control::WalkCalSample> samples(512);
-  std::size_t n = 0;
-  control::WalkCalError err;
-  if (!control::parseWalkCal(t.data(), t.size(), path.c_str(), all, samples.data(), samples.size(), &n, &err))
-    throw std::runtime_error(err.text);
   control::WalkCalibration cal;
-  control::WalkCalFitReport rep;
-  if (!cal.fit(samples.data(), n, &rep))
-    throw std::runtime_error(path + ": " + std::to_string(n) + " rows: too few to fit a walk calibration (" +
-                             std::to_string(control::WalkCalibration::kFeatures) + " per axis needed)");
-  if (report) *report = rep;
+  std::size_t rows = 0;
+  control::WalkCalError err;
+  if (!control::loadWalkCalTable(path.c_str(), &cal, report, &rows, &err)) throw std::runtime_error(err.text);
   return cal;
 }
 
