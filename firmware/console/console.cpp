@@ -460,20 +460,20 @@ void Console::cmdGoto(int s, const Args& a) {
     }
     // As the Pilot's own goal at the back: the chest kPilotDefaultStandoffMm
     // from the face (the safe distance is the clearance kept while circling).
-    const float safe = static_cast<float>(ers7::kFootprintFront) + msg::kPilotDefaultStandoffMm;
+    const float off_face = static_cast<float>(ers7::kFootprintFront) + msg::kPilotDefaultStandoffMm;
     const float len = target_.length_mm, wid = target_.width_mm;
     if (!std::isfinite(len) || !std::isfinite(wid) || !(len > 0.0f) || !(wid > 0.0f) ||
-        len * 0.5f + safe > kMaxGoalMm || wid * 0.5f + safe > kMaxGoalMm) {
+        len * 0.5f + off_face > kMaxGoalMm || wid * 0.5f + off_face > kMaxGoalMm) {
       say(s, "error: goto %s: the box model's size (%g x %g mm) gives no usable goal; 'look' again or give X Y",
           side, static_cast<double>(len), static_cast<double>(wid));
       return;
     }
     // Object-centric frame: +x out of the front face; the box is width deep
     // along x and length long along y.
-    if (same(side, "front")) x = target_.width_mm * 0.5f + safe;
-    if (same(side, "back")) x = -(target_.width_mm * 0.5f + safe);
-    if (same(side, "left")) y = target_.length_mm * 0.5f + safe;
-    if (same(side, "right")) y = -(target_.length_mm * 0.5f + safe);
+    if (same(side, "front")) x = target_.width_mm * 0.5f + off_face;
+    if (same(side, "back")) x = -(target_.width_mm * 0.5f + off_face);
+    if (same(side, "left")) y = target_.length_mm * 0.5f + off_face;
+    if (same(side, "right")) y = -(target_.length_mm * 0.5f + off_face);
     r.goal_x_mm = x;
     r.goal_y_mm = y;
     std::snprintf(what, sizeof what, " %s (%.0f %.0f mm)", side, static_cast<double>(x), static_cast<double>(y));
