@@ -67,6 +67,9 @@ double support(const Box& b, double a) {
 // drift walking straight (0.02 rad/s at 150 mm/s).
 constexpr double kMaxTurnScaleError = 0.1;
 constexpr double kMaxDriftRadPerMm = 0.0002;
+// A box this far beyond the modelling range is walked nearer, not away from,
+// to model it again (mm).
+constexpr double kFarBeyondRangeMm = 150.0;
 constexpr double kPushCriterionFraction = 0.15;   // PushTarget's distance tolerance: 15 % of the request
 // ... and its heading tolerance, 10 deg.  The Pilot pushes on while its
 // belief is beyond push_rot_tolerance_rad; when it can push no more, a
@@ -605,13 +608,20 @@ void Pilot::decide(std::uint64_t now) {
   // at again, twice at most, before the stroke is measured from it.
   // A model whose size does not fit the box's is looked at from 100 mm
   // farther back, twice more (trial 26: a 120 x 30 mm model of a 161 x
-  // 111 mm box held for 15 s at the range).
+  // 111 mm box held for 15 s at the range); from nearer when a long stroke
+  // left the box well beyond the range (trial 111: a 189 mm box modelled
+  // 150 mm long from 715 mm; two steps back put it 1075 mm away, where the
+  // model taken was 8 deg off).
   if (stroke_.valid && stroke_.retreated && have_odom_ && suspect_waits_ < 4 && strokeModelSuspect() &&
       (suspect_waits_ < 2 || sizeSuspect())) {
     ++suspect_waits_;
     --cycles_;
+    const Pose r = robotPose();
+    const double range = std::hypot(box_.pose.x - r.x, box_.pose.y - r.y);
     box_ = stroke_.box_before;
     if (suspect_waits_ <= 2) modelAgain(now);
+    else if (range > tune_.model_range_mm + kFarBeyondRangeMm)
+      stepBack(-std::min(range - tune_.model_range_mm, tune_.max_retreat_mm), now);
     else stepBack(std::min(100.0, tune_.max_retreat_mm), now);
     return;
   }

@@ -65,6 +65,10 @@ struct ExactWorld {
   // far_heading_rad, as MuJoCo views of a box top seen at a grazing angle
   // are turned 2-3 deg, the same way for a while.
   double far_from_mm = -1.0, far_heading_rad = 0.0;
+  // Views with the box centre farther than far_cut_from_mm report it 40 %
+  // short, as a far end lost in a distant view does.
+  double far_cut_from_mm = -1.0;
+  double max_range_after_push = 0.0;   // the farthest the box centre was from the robot after a walk, once pushed
   int touches = 0;            // waypoints that ended with the footprint on the box
   // Odometry that drifts: each push stroke adds odo_turn_per_push_mm per mm
   // pushed to the odometry's heading (the walk turns the chest and the box
@@ -153,6 +157,8 @@ struct ExactWorld {
       min_gap_after_push = std::min(min_gap_after_push, pilot::chestGap(box, robot, fp));
       push_moves.push_back(box.pose * box_before_queue.pose.inverse());
     }
+    if (push_queues > 0)
+      max_range_after_push = std::max(max_range_after_push, std::hypot(box.pose.x - robot.x, box.pose.y - robot.y));
     queue_state = msg::WaypointStatus::kRunning;
     busy_until = now + 500000;
   }
@@ -198,6 +204,8 @@ struct ExactWorld {
             normalizeAngle(b.pose.theta + (flipped ? 3.14159265 : 0.0) + (far ? far_heading_rad : 0.0)));
         m.length_mm = static_cast<float>(b.size_y_mm);   // TargetModel: length along the box's y
         m.width_mm = static_cast<float>(b.size_x_mm);
+        if (far_cut_from_mm > 0.0 && std::hypot(b.pose.x - robot.x, b.pose.y - robot.y) > far_cut_from_mm)
+          m.length_mm = static_cast<float>(0.6 * b.size_y_mm);
         if (close_shrink_mm > 0.0 && std::hypot(b.pose.x - robot.x, b.pose.y - robot.y) < close_shrink_mm) {
           // Up close one line is lost: a model half as deep, its centre off.
           m.width_mm = static_cast<float>(0.5 * b.size_x_mm);
@@ -617,6 +625,26 @@ TEST(PilotMachine, PoorCloseRangeModelAfterAStrokeStepsBackToReModel) {
   ASSERT_EQ(w.run(p, 600.0, &r), 1);
   EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
   EXPECT_GE(w.back_walks, 2) << w.events[0].text;
+  const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
+  EXPECT_NEAR(moved, 400.0, 25.0);
+}
+
+TEST(PilotMachine, AStrokeEndModelledShortFromAfarIsModelledAgainFromNearer) {
+  // MuJoCo push trial 111 (seed 1): a long stroke left a 189 mm box 715 mm
+  // away, modelled 150 mm long; the Pilot stepped back twice to model it
+  // again and measured the stroke's end from 1075 mm, 8 deg off.  Here
+  // views from beyond 500 mm lose 40 % of the length: the Pilot walks
+  // nearer to model the stroke's end, and never farther than it stood.
+  ExactWorld w = frontOfBox();
+  w.count_views = true;
+  w.far_cut_from_mm = 500.0;
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 32);
+  r.push_distance_mm = 400.0f;
+  const Box start = w.box;
+  ASSERT_EQ(w.run(p, 600.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_LT(w.max_range_after_push, 620.0) << w.events[0].text;
   const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
   EXPECT_NEAR(moved, 400.0, 25.0);
 }
