@@ -519,6 +519,14 @@ void Pilot::tick(std::uint64_t now) {
           stepBack(clampd(back, 60.0, tune_.max_retreat_mm), now);
           return;
         }
+        // Pushed far away by a long stroke: the views are too few and too
+        // poor (MuJoCo push trial 188, seed 1: a box 586 mm away gave four
+        // views in 10 s, the model 12-17 deg off).  Walk nearer first.
+        if (phase_ == Phase::kPush && have_odom_ && retreats_ < 3 && walkToRange() > 0.0) {
+          ++retreats_;
+          stepBack(-walkToRange(), now);
+          return;
+        }
         // A box seen close by whose orientation stays unresolved (one face
         // seen, the far lines out of view or too foreshortened): step back
         // so the camera sees more of it, before scanning away from it.
@@ -616,12 +624,10 @@ void Pilot::decide(std::uint64_t now) {
       (suspect_waits_ < 2 || sizeSuspect())) {
     ++suspect_waits_;
     --cycles_;
-    const Pose r = robotPose();
-    const double range = std::hypot(box_.pose.x - r.x, box_.pose.y - r.y);
+    const double nearer = walkToRange();
     box_ = stroke_.box_before;
     if (suspect_waits_ <= 2) modelAgain(now);
-    else if (range > tune_.model_range_mm + kFarBeyondRangeMm)
-      stepBack(-std::min(range - tune_.model_range_mm, tune_.max_retreat_mm), now);
+    else if (nearer > 0.0) stepBack(-nearer, now);
     else stepBack(std::min(100.0, tune_.max_retreat_mm), now);
     return;
   }
@@ -942,6 +948,24 @@ bool Pilot::unresolvedNearby() const {
   if (!finite(model_.x_mm) || !finite(model_.y_mm)) return false;
   const Pose r = robotPose();
   return std::hypot(model_.x_mm - r.x, model_.y_mm - r.y) < tune_.model_range_mm + 50.0;
+}
+
+double Pilot::walkToRange() const {
+  // After a stroke the box is where the pushing model expects it (the
+  // tracker's model is moved there too; views may not have come since).
+  Vec2 at;
+  if (stroke_.valid) {
+    const Pose e = box_motion_.moved * stroke_.box_before.pose;
+    at = Vec2(e.x, e.y);
+  } else if (have_model_ && model_.present && finite(model_.x_mm) && finite(model_.y_mm)) {
+    at = Vec2(model_.x_mm, model_.y_mm);
+  } else {
+    return 0.0;
+  }
+  const Pose r = robotPose();
+  const double range = std::hypot(at.x() - r.x, at.y() - r.y);
+  if (range <= tune_.model_range_mm + kFarBeyondRangeMm) return 0.0;
+  return std::min(range - tune_.model_range_mm, tune_.max_retreat_mm);
 }
 
 bool Pilot::tooCloseToJudge() const {

@@ -239,6 +239,11 @@ class Pilot {
   void pushStroke(const pilot::PushPrimitive& prim, double travel_mm, const pilot::PushResponse& expected,
                   std::uint64_t now);
   bool tooCloseToJudge() const;
+  // How far to walk toward the box to see it from the modelling range, when
+  // it stands more than kFarBeyondRangeMm beyond it (after a stroke: where
+  // the pushing model expects it, a long stroke pushed it away; otherwise
+  // where the present model has it); 0 otherwise (mm).
+  double walkToRange() const;
   // A present model whose orientation is still unresolved, its centre
   // within the modelling range (+50 mm) of the robot.
   bool unresolvedNearby() const;

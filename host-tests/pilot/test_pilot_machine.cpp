@@ -68,6 +68,7 @@ struct ExactWorld {
   // Views with the box centre farther than far_cut_from_mm report it 40 %
   // short, as a far end lost in a distant view does.
   double far_cut_from_mm = -1.0;
+  double blind_from_mm = -1.0;   // no views with the box centre farther than this
   double max_range_after_push = 0.0;   // the farthest the box centre was from the robot after a walk, once pushed
   int touches = 0;            // waypoints that ended with the footprint on the box
   // Odometry that drifts: each push stroke adds odo_turn_per_push_mm per mm
@@ -177,7 +178,8 @@ struct ExactWorld {
       if (queue_state == msg::WaypointStatus::kRunning && now >= busy_until) queue_state = msg::WaypointStatus::kDone;
       testing::feedOdometryAndStatus(p, now, odom_from_world * robot, distance, queue_id, queue_state);
       if (give_fix && queue_state != msg::WaypointStatus::kRunning) p.onLocalisation(odom_from_world.inverse(), 5.0, 0.005, now);
-      if (visible && now % 256000 == 0) {
+      const bool too_far = blind_from_mm > 0.0 && std::hypot(box.pose.x - robot.x, box.pose.y - robot.y) > blind_from_mm;
+      if (visible && !too_far && now % 256000 == 0) {
         const bool merged = !(blind_after_contact && pushed);
         if (merged) {
           ++views;
@@ -645,6 +647,26 @@ TEST(PilotMachine, AStrokeEndModelledShortFromAfarIsModelledAgainFromNearer) {
   ASSERT_EQ(w.run(p, 600.0, &r), 1);
   EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
   EXPECT_LT(w.max_range_after_push, 620.0) << w.events[0].text;
+  const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
+  EXPECT_NEAR(moved, 400.0, 25.0);
+}
+
+TEST(PilotMachine, ABoxPushedOutOfSightIsWalkedNearerToModelTheStrokesEnd) {
+  // MuJoCo push trial 188 (seed 1): a long stroke left the box 586 mm away,
+  // where it gave four views in 10 s and a model 12-17 deg off.  Here no
+  // view comes from beyond 500 mm: the Pilot walks nearer to model it.
+  ExactWorld w = frontOfBox();
+  w.blind_from_mm = 500.0;
+  const Vec2 near = w.box.pose.transform(Vec2(420.0, 0.0));   // seen from the start
+  w.robot = Pose(near.x(), near.y(), w.box.pose.theta + 3.14159);
+  Pilot p;
+  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 33);
+  r.push_angle_rad = 3.14159265f;   // away from the robot: no walk around the box first
+  r.push_distance_mm = 400.0f;
+  const Box start = w.box;
+  ASSERT_EQ(w.run(p, 600.0, &r), 1);
+  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_EQ(w.scans, 0) << "scanned for a box it knew was ahead";
   const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
   EXPECT_NEAR(moved, 400.0, 25.0);
 }
