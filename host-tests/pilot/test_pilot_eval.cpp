@@ -165,6 +165,43 @@ TEST(PilotEval, WorkerProcessesGiveTheSameResultsAndACrashIsOneFailedTrial) {
   EXPECT_EQ(crashed.results[3].error_mm, serial.results[3].error_mm);
 }
 
+TEST(PilotEval, BeliefAttributionSplitsThePushsErrorBetweenStrokesAndStandingUpdates) {
+  BeliefAttribution a;
+  a.decision(true, Pose(1.0, 0.0, 0.0), Pose(0.0, 0.0, 0.0));   // before the push began: nothing
+  EXPECT_FALSE(a.started());
+  a.start(Pose(10.0, 5.0, 0.3), Pose(0.0, 0.0, 0.0));   // the belief's world may be offset from the truth's
+  // A stroke: the box went 100 mm and turned 0.05 rad; the belief says 90 mm, no turn.
+  a.decision(true, Pose(100.0, 5.0, 0.3), Pose(100.0, 0.0, 0.05));
+  // A re-measure while it stood: the belief moves 5 mm on and turns 0.02 rad.
+  a.decision(false, Pose(105.0, 5.0, 0.32), Pose(100.0, 0.0, 0.05));
+  // A model flipped end for end while it stood is the same box.
+  a.decision(false, Pose(105.0, 5.0, 0.32 + 3.14159265358979), Pose(100.0, 0.0, 0.05));
+  // Another stroke: the box at 200 mm, no more turn; the belief at 190 mm, turned 0.01 rad less.
+  a.decision(true, Pose(200.0, 5.0, 0.31 + 3.14159265358979), Pose(200.0, 0.0, 0.05));
+  EXPECT_EQ(a.strokes(), 2);
+  EXPECT_NEAR(a.strokeMm(), -15.0, 1e-9);
+  EXPECT_NEAR(a.strokeRad(), -0.06, 1e-9);
+  EXPECT_NEAR(a.standMm(), 5.0, 1e-9);
+  EXPECT_NEAR(a.standRad(), 0.02, 1e-9);
+  // They add up to the belief's error of the push: 190 mm for 200, 0.01 rad for 0.05.
+  EXPECT_NEAR(a.strokeMm() + a.standMm(), -10.0, 1e-9);
+  EXPECT_NEAR(a.strokeRad() + a.standRad(), -0.04, 1e-9);
+  // The split travels from the worker processes with the rest of the result.
+  TrialResult r;
+  r.strokes = a.strokes();
+  r.stroke_err_mm = a.strokeMm();
+  r.stroke_err_deg = -3.4;
+  r.stand_err_mm = a.standMm();
+  r.stand_err_deg = 1.1;
+  TrialResult back;
+  ASSERT_TRUE(parseResult(serializeResult(r), &back));
+  EXPECT_EQ(back.strokes, 2);
+  EXPECT_DOUBLE_EQ(back.stroke_err_mm, r.stroke_err_mm);
+  EXPECT_DOUBLE_EQ(back.stroke_err_deg, -3.4);
+  EXPECT_DOUBLE_EQ(back.stand_err_mm, r.stand_err_mm);
+  EXPECT_DOUBLE_EQ(back.stand_err_deg, 1.1);
+}
+
 TEST(PilotEval, Percentile) {
   EXPECT_DOUBLE_EQ(percentile({3.0, 1.0, 2.0}, 0.5), 2.0);
   EXPECT_DOUBLE_EQ(percentile({1.0, 2.0, 3.0, 4.0, 5.0}, 0.95), 4.8);

@@ -66,6 +66,10 @@ void printTrial(const hakobu::eval::TrialSpec& spec, const hakobu::eval::TrialRe
               r.hung ? "nothing (hung)" : r.pilot_success ? "success" : "failure", r.text.c_str(), r.error_mm,
               r.error_deg, r.approach_contacts, r.approach_contacts == 1 ? "" : "s", r.time_s, r.wall_s, r.cpu_s);
   if (r.claim_wrong) std::printf("the Pilot's claim disagrees with the truth\n");
+  if (r.strokes >= 0)
+    std::printf("the believed push's error (belief - truth): %+.0f mm, %+.1f deg added by %d stroke%s; %+.0f mm, %+.1f deg"
+                " by updates while the box stood\n",
+                r.stroke_err_mm, r.stroke_err_deg, r.strokes, r.strokes == 1 ? "" : "s", r.stand_err_mm, r.stand_err_deg);
 }
 
 int runEval(int argc, char** argv) {

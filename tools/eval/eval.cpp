@@ -208,6 +208,11 @@ TrialResult runTrial(const TrialSpec& spec, bool record_path) {
   const int steps = static_cast<int>(kBudgetS / kDt);
   const bool is_goto = req.kind == msg::PilotRequest::kGotoTarget;
   bool push_began = false;
+  // The Pilot's belief of the box in the world (its odometry frame starts as the world's).
+  const auto believedBox = [&pilot] { return pilot.worldFromOdom() * pilot.box().pose; };
+  BeliefAttribution attribution;
+  int attributed_cycles = -1;
+  bool touched_since = false;
   for (int i = 0; i < steps && !ended; ++i) {
     now += static_cast<std::uint64_t>(kDt * 1e6);
     w.allowFaults(pilot.phase() == Pilot::Phase::kApproach);
@@ -216,6 +221,16 @@ TrialResult runTrial(const TrialSpec& spec, bool record_path) {
     if (!push_began && pilot.phase() == Pilot::Phase::kPush) {
       push_began = true;
       if (req.kind == msg::PilotRequest::kPushTarget) res.box_start = w.trueBox();
+      if (pilot.haveBox()) {
+        attribution.start(believedBox(), w.trueBox().pose);
+        attributed_cycles = pilot.cycles();
+      }
+    }
+    touched_since = touched_since || w.touching();
+    if (attribution.started() && pilot.cycles() != attributed_cycles) {
+      attributed_cycles = pilot.cycles();
+      attribution.decision(touched_since, believedBox(), w.trueBox().pose);
+      touched_since = false;
     }
     pilot.onOdometry(w.odometry());
     pilot.onWaypointStatus(w.status());
@@ -238,6 +253,14 @@ TrialResult runTrial(const TrialSpec& spec, bool record_path) {
     if (pilot.popEvent(&ev)) ended = true;
   }
   res.time_s = w.time_s();
+  if (attribution.started()) {
+    attribution.decision(touched_since, believedBox(), w.trueBox().pose);
+    res.strokes = attribution.strokes();
+    res.stroke_err_mm = attribution.strokeMm();
+    res.stroke_err_deg = attribution.strokeRad() * kDeg;
+    res.stand_err_mm = attribution.standMm();
+    res.stand_err_deg = attribution.standRad() * kDeg;
+  }
   if (record_path) res.path.push_back({w.time_s(), w.trueRobot(), w.trueBox().pose, 0});
   TrialOutcome out;
   out.ended = ended;
@@ -374,6 +397,34 @@ bool getBox(std::istringstream& in, Box* b) { return getPose(in, &b->pose) && (i
 
 }  // namespace
 
+void BeliefAttribution::start(const Pose& believed, const Pose& truth) {
+  *this = BeliefAttribution();
+  started_ = true;
+  believed0_ = believed;
+  truth0_ = truth;
+}
+
+void BeliefAttribution::decision(bool touched_since, const Pose& believed, const Pose& truth) {
+  if (!started_) return;
+  const double mm = std::hypot(believed.x - believed0_.x, believed.y - believed0_.y) -
+                    std::hypot(truth.x - truth0_.x, truth.y - truth0_.y);
+  const double rad = control::normalizeAngle(angleDiff(believed.theta, believed0_.theta) - angleDiff(truth.theta, truth0_.theta));
+  double d_rad = control::normalizeAngle(rad - last_rad_);
+  // A model flipped end for end is a half turn of the same box.
+  if (d_rad > 0.5 * kPi) d_rad -= kPi;
+  if (d_rad < -0.5 * kPi) d_rad += kPi;
+  if (touched_since) {
+    ++strokes_;
+    stroke_mm_ += mm - last_mm_;
+    stroke_rad_ += d_rad;
+  } else {
+    stand_mm_ += mm - last_mm_;
+    stand_rad_ += d_rad;
+  }
+  last_mm_ = mm;
+  last_rad_ = rad;
+}
+
 std::string serializeResult(const TrialResult& r) {
   std::ostringstream o;
   o.precision(17);
@@ -383,7 +434,7 @@ std::string serializeResult(const TrialResult& r) {
   putText(o, r.text);
   putText(o, r.fault);
   o << ' ' << (std::isnan(r.error_mm) ? -1.0 : r.error_mm) << ' ' << r.error_deg << ' ' << r.time_s << ' '
-    << r.wall_s << ' ' << r.cpu_s << ' ' << r.cycles << ' ' << r.approach_contacts << ' ' << r.odo_err_mm << ' ' << r.odo_err_deg << ' ' << r.belief_err_mm << ' ' << r.belief_err_deg;
+    << r.wall_s << ' ' << r.cpu_s << ' ' << r.cycles << ' ' << r.approach_contacts << ' ' << r.odo_err_mm << ' ' << r.odo_err_deg << ' ' << r.belief_err_mm << ' ' << r.belief_err_deg << ' ' << r.strokes << ' ' << r.stroke_err_mm << ' ' << r.stroke_err_deg << ' ' << r.stand_err_mm << ' ' << r.stand_err_deg;
   putPose(o, r.goal);
   putBox(o, r.box_start);
   putBox(o, r.box_end);
@@ -407,7 +458,7 @@ bool parseResult(const std::string& line, TrialResult* r) {
   if (!(in >> r->index >> r->success >> r->clean >> r->hung >> r->pilot_success >> r->within >> r->claim_wrong))
     return false;
   if (!getText(in, &r->failure) || !getText(in, &r->text) || !getText(in, &r->fault)) return false;
-  if (!(in >> r->error_mm >> r->error_deg >> r->time_s >> r->wall_s >> r->cpu_s >> r->cycles >> r->approach_contacts >> r->odo_err_mm >> r->odo_err_deg >> r->belief_err_mm >> r->belief_err_deg)) return false;
+  if (!(in >> r->error_mm >> r->error_deg >> r->time_s >> r->wall_s >> r->cpu_s >> r->cycles >> r->approach_contacts >> r->odo_err_mm >> r->odo_err_deg >> r->belief_err_mm >> r->belief_err_deg >> r->strokes >> r->stroke_err_mm >> r->stroke_err_deg >> r->stand_err_mm >> r->stand_err_deg)) return false;
   if (r->error_mm < 0) r->error_mm = std::nan("");
   if (!getPose(in, &r->goal) || !getBox(in, &r->box_start) || !getBox(in, &r->box_end)) return false;
   std::size_t n = 0;
@@ -566,6 +617,8 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
   }
   s.wall_total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   std::vector<double> em, ed, ts, cy, ws, cs, om, od, bm, bd;
+  int pushed = 0;                 // trials whose push began (the belief attribution)
+  double sq[4] = {0, 0, 0, 0};    // its squared sums: stroke mm, deg; standing mm, deg
   for (TrialResult& r : all) {
     if (r.success) ++s.successes;
     if (r.hung) ++s.hung;
@@ -590,6 +643,13 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
       bm.push_back(r.belief_err_mm);
       bd.push_back(r.belief_err_deg);
     }
+    if (r.strokes >= 0) {
+      ++pushed;
+      sq[0] += r.stroke_err_mm * r.stroke_err_mm;
+      sq[1] += r.stroke_err_deg * r.stroke_err_deg;
+      sq[2] += r.stand_err_mm * r.stand_err_mm;
+      sq[3] += r.stand_err_deg * r.stand_err_deg;
+    }
     s.cpu_total_s += r.cpu_s;
     if (!r.hung && r.claim_wrong) {
       ++s.claims_wrong;
@@ -612,6 +672,12 @@ SuiteResult runSuite(const SuiteOptions& o, const std::function<void(int, int)>&
   if (!om.empty()) {
     s.odo_err_mm_median = percentile(om, 0.5);
     s.odo_err_deg_median = percentile(od, 0.5);
+  }
+  if (pushed > 0) {
+    s.stroke_err_mm_rms = std::sqrt(sq[0] / pushed);
+    s.stroke_err_deg_rms = std::sqrt(sq[1] / pushed);
+    s.stand_err_mm_rms = std::sqrt(sq[2] / pushed);
+    s.stand_err_deg_rms = std::sqrt(sq[3] / pushed);
   }
   if (!bm.empty()) {
     s.belief_err_mm_median = percentile(bm, 0.5);
@@ -654,6 +720,12 @@ std::string resultsTable(const SuiteResult& r) {
     std::snprintf(line, sizeof line,
                   "Pilot's box belief vs truth at the end: %.0f mm, %.1f deg (medians); %.0f mm, %.1f deg (90th percentiles)\n",
                   r.belief_err_mm_median, r.belief_err_deg_median, r.belief_err_mm_p90, r.belief_err_deg_p90);
+    o << line;
+  }
+  if (r.stroke_err_mm_rms >= 0) {
+    std::snprintf(line, sizeof line,
+                  "the believed push's error (RMS over trials): %.0f mm, %.1f deg added by strokes; %.0f mm, %.1f deg by updates while the box stood\n",
+                  r.stroke_err_mm_rms, r.stroke_err_deg_rms, r.stand_err_mm_rms, r.stand_err_deg_rms);
     o << line;
   }
   std::snprintf(line, sizeof line,

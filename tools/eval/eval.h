@@ -79,10 +79,42 @@ struct TrialResult {
   // The Pilot's belief of the box (its drift-corrected world) against the
   // true box at the end (<0: unknown); the heading modulo a half turn.
   double belief_err_mm = -1.0, belief_err_deg = -1.0;
+  // Where the belief of the push went wrong (BeliefAttribution; strokes < 0:
+  // no push began): the error of the believed push (distance mm, turn deg)
+  // the strokes added, and what the updates while the box stood added.
+  int strokes = -1;
+  double stroke_err_mm = 0.0, stroke_err_deg = 0.0, stand_err_mm = 0.0, stand_err_deg = 0.0;
   Pose goal;                  // goto: robot goal; push/pushto: box goal (true world)
   Box box_start, box_end;
   std::vector<Sample> path;   // every 0.5 s (when recorded)
   std::vector<Pose> believed_path;   // the robot's own (odometry) path in the world, drawn purple when given
+};
+
+// Where the belief of a push goes wrong.  At each of the Pilot's decisions
+// the push as believed (the box's distance from where it stood when the
+// push began, and its turn since) is compared with the push in truth; the
+// change of that error since the previous decision is a stroke's when the
+// chest touched the box in between, else an update's while the box stood
+// (a re-model, a re-measure from nearer, a drift correction).  The sums are
+// signed: they add up to the belief's error of the push at the last one.
+class BeliefAttribution {
+ public:
+  // The push begins: the box as believed and as it truly stands (world).
+  void start(const Pose& believed, const Pose& truth);
+  bool started() const { return started_; }
+  void decision(bool touched_since, const Pose& believed, const Pose& truth);
+  int strokes() const { return strokes_; }
+  double strokeMm() const { return stroke_mm_; }
+  double strokeRad() const { return stroke_rad_; }
+  double standMm() const { return stand_mm_; }
+  double standRad() const { return stand_rad_; }
+
+ private:
+  bool started_ = false;
+  Pose believed0_, truth0_;
+  double last_mm_ = 0.0, last_rad_ = 0.0;
+  int strokes_ = 0;
+  double stroke_mm_ = 0.0, stroke_rad_ = 0.0, stand_mm_ = 0.0, stand_rad_ = 0.0;
 };
 
 // Runs one trial in some world; judge() scores it.
@@ -121,6 +153,8 @@ struct SuiteResult {
   // The Pilot's box belief vs the true box at the end, median and 90th percentile (<0: unknown).
   double belief_err_mm_median = -1.0, belief_err_deg_median = -1.0;
   double belief_err_mm_p90 = -1.0, belief_err_deg_p90 = -1.0;
+  // The push belief's error split (RMS over the trials that pushed; <0: none did).
+  double stroke_err_mm_rms = -1.0, stroke_err_deg_rms = -1.0, stand_err_mm_rms = -1.0, stand_err_deg_rms = -1.0;
   int jobs = 1;
   std::map<std::string, int> failures;
   std::vector<TrialResult> results;

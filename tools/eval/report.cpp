@@ -293,16 +293,24 @@ bool writeReport(const SuiteResult& r, const SuiteOptions& o, const std::string&
     case Suite::kPushTo: md << "box within 50 mm and 10 deg of the goal pose."; break;
     case Suite::kFaults: md << "every trial recovers (meets its base criterion) or fails cleanly with a reason; none hangs."; break;
   }
+  md << "\n\nStrokes / standing: the error of the push as the Pilot believed it (the box's distance from where it stood "
+        "when the push began, and its turn since; belief minus truth) that its decisions after a stroke added, and "
+        "those while the box stood (re-models, re-measures from nearer, drift corrections); the two add up to the "
+        "belief's error of the push at its last decision.";
   md << "\n\n![trajectories](trajectories.png)\n\nRed: robot (orange while pushing), blue: box (grey: at the start), "
         "green: goal.\n\n![errors](errors.png)\n\n";
-  md << "| trial | fault | success | Pilot said | error mm | error deg | time s | CPU s | cycles | contacts | odometry off mm/deg | belief off mm/deg | outcome |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| trial | fault | success | Pilot said | error mm | error deg | time s | CPU s | cycles | contacts | odometry off mm/deg | belief off mm/deg | strokes: belief error added mm/deg | standing: mm/deg | outcome |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const TrialResult& t : r.results) {
-    char row[400];
-    std::snprintf(row, sizeof row, "| %d | %s | %s | %s | %.1f | %.2f | %.1f | %.1f | %d | %d | %.0f / %.1f | %.0f / %.1f | %s |\n", t.index,
+    char row[480], split[64] = "- | -";
+    if (t.strokes >= 0)
+      std::snprintf(split, sizeof split, "%d: %+.0f / %+.1f | %+.0f / %+.1f", t.strokes, t.stroke_err_mm, t.stroke_err_deg,
+                    t.stand_err_mm, t.stand_err_deg);
+    std::snprintf(row, sizeof row, "| %d | %s | %s | %s | %.1f | %.2f | %.1f | %.1f | %d | %d | %.0f / %.1f | %.0f / %.1f | %s | %s |\n", t.index,
                   t.fault.empty() ? "-" : t.fault.c_str(), t.success ? "yes" : "no",
                   t.hung ? "-" : t.pilot_success ? "success" : "failure", t.error_mm, t.error_deg, t.time_s, t.cpu_s,
-                  t.cycles, t.approach_contacts, t.odo_err_mm, t.odo_err_deg, t.belief_err_mm, t.belief_err_deg, t.success ? t.text.c_str() : (t.failure + " " + t.text).c_str());
+                  t.cycles, t.approach_contacts, t.odo_err_mm, t.odo_err_deg, t.belief_err_mm, t.belief_err_deg, split,
+                  t.success ? t.text.c_str() : (t.failure + " " + t.text).c_str());
     md << row;
   }
   return static_cast<bool>(md);

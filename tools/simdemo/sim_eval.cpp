@@ -190,6 +190,9 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
     return w.robot * Pose(wo.x, wo.y, wo.theta) * Pose(pb.x, pb.y, pb.theta);
   };
   int last_phase = -1, last_state = -1, last_cycles = -1;
+  eval::BeliefAttribution attribution;
+  int attributed_cycles = -1;
+  bool touched_since = false;
   double max_tilt = 0;   // the box's up axis from vertical, the most it reached (rad)
   std::uint64_t contacts_seen = 0;
   const double budget = kRequestAtS + (spec.request.time_limit_s > 0 ? spec.request.time_limit_s : 180.0) + kHungMarginS;
@@ -211,6 +214,17 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
     if (!push_began && ph == Phase::kPush) {
       push_began = true;
       if (spec.request.kind == msg::PilotRequest::kPushTarget) out.box_start = trueBox(s, spec);
+      if (pilot.haveBox()) {
+        attribution.start(believedBox(), trueBox(s, spec).pose);
+        attributed_cycles = pilot.cycles();
+        touched_since = false;
+      }
+    }
+    touched_since = touched_since || touch;
+    if (attribution.started() && pilot.cycles() != attributed_cycles) {
+      attributed_cycles = pilot.cycles();
+      attribution.decision(touched_since, believedBox(), trueBox(s, spec).pose);
+      touched_since = false;
     }
     // Faults that depend on the phase: the nudge a while into the approach.
     if (ph == Phase::kApproach && approach_from < 0) approach_from = t;
@@ -314,6 +328,14 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
       if (dth > 1.5707963267948966) dth = 3.141592653589793 - dth;
       res.belief_err_mm = std::hypot(bb.x - out.box_end.pose.x, bb.y - out.box_end.pose.y);
       res.belief_err_deg = dth * 57.29577951308232;
+    }
+    if (attribution.started()) {
+      attribution.decision(touched_since, believedBox(), out.box_end.pose);
+      res.strokes = attribution.strokes();
+      res.stroke_err_mm = attribution.strokeMm();
+      res.stroke_err_deg = attribution.strokeRad() * 57.29577951308232;
+      res.stand_err_mm = attribution.standMm();
+      res.stand_err_deg = attribution.standRad() * 57.29577951308232;
     }
   }
   res.time_s = s.timeS() - kRequestAtS;
