@@ -186,6 +186,20 @@ TEST(PilotEval, BeliefAttributionSplitsThePushsErrorBetweenStrokesAndStandingUpd
   // They add up to the belief's error of the push: 190 mm for 200, 0.01 rad for 0.05.
   EXPECT_NEAR(a.strokeMm() + a.standMm(), -10.0, 1e-9);
   EXPECT_NEAR(a.strokeRad() + a.standRad(), -0.04, 1e-9);
+  // A runner steps it: the push begins at the first pushing step, a cycle
+  // change is a decision, a stroke's when the robot touched the box since.
+  BeliefAttribution b;
+  b.step(false, 3, true, Pose(), Pose());
+  EXPECT_FALSE(b.started());
+  b.step(true, 3, false, Pose(0.0, 0.0, 0.0), Pose(0.0, 0.0, 0.0));
+  b.step(true, 3, true, Pose(50.0, 0.0, 0.0), Pose(60.0, 0.0, 0.0));   // pushing, same decision
+  b.step(true, 4, false, Pose(90.0, 0.0, 0.0), Pose(100.0, 0.0, 0.0)); // the stroke's end
+  b.step(true, 5, false, Pose(95.0, 0.0, 0.0), Pose(100.0, 0.0, 0.0)); // a re-measure
+  TrialResult fin;
+  b.finish(Pose(95.0, 0.0, 0.0), Pose(100.0, 0.0, 0.0), &fin);
+  EXPECT_EQ(fin.strokes, 1);
+  EXPECT_NEAR(fin.stroke_err_mm, -10.0, 1e-9);
+  EXPECT_NEAR(fin.stand_err_mm, 5.0, 1e-9);
   // The split travels from the worker processes with the rest of the result.
   TrialResult r;
   r.strokes = a.strokes();

@@ -270,6 +270,17 @@ ExactWorld frontOfBox() {
   return w;
 }
 
+// Runs a PushTarget request of push_mm (request id id) in w; expects one
+// successful event and returns how far the box truly moved.
+double pushedDistance(ExactWorld& w, Pilot& p, msg::PilotRequest r, double push_mm) {
+  r.push_distance_mm = static_cast<float>(push_mm);
+  const Box start = w.box;
+  EXPECT_EQ(w.run(p, 600.0, &r), 1);
+  EXPECT_TRUE(!w.events.empty() && w.events[0].result == msg::PilotEvent::kSuccess)
+      << (w.events.empty() ? "no event" : w.events[0].text);
+  return std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
+}
+
 TEST(PilotMachine, GotoBackOfBoxEndsWithOneSuccessAtTheGoal) {
   ExactWorld w = frontOfBox();
   Pilot p;
@@ -621,14 +632,8 @@ TEST(PilotMachine, PoorCloseRangeModelAfterAStrokeStepsBackToReModel) {
   w.count_views = true;
   w.close_shrink_mm = 250.0;   // the chest at the face: 220 mm; the push start: 280 mm
   Pilot p;
-  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 31);
-  r.push_distance_mm = 400.0f;
-  const Box start = w.box;
-  ASSERT_EQ(w.run(p, 600.0, &r), 1);
-  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
-  EXPECT_GE(w.back_walks, 2) << w.events[0].text;
-  const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
-  EXPECT_NEAR(moved, 400.0, 25.0);
+  EXPECT_NEAR(pushedDistance(w, p, makePilotRequest(msg::PilotRequest::kPushTarget, 31), 400.0), 400.0, 25.0);
+  EXPECT_GE(w.back_walks, 2);
 }
 
 TEST(PilotMachine, AStrokeEndModelledShortFromAfarIsModelledAgainFromNearer) {
@@ -641,14 +646,8 @@ TEST(PilotMachine, AStrokeEndModelledShortFromAfarIsModelledAgainFromNearer) {
   w.count_views = true;
   w.far_cut_from_mm = 500.0;
   Pilot p;
-  msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 32);
-  r.push_distance_mm = 400.0f;
-  const Box start = w.box;
-  ASSERT_EQ(w.run(p, 600.0, &r), 1);
-  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
-  EXPECT_LT(w.max_range_after_push, 620.0) << w.events[0].text;
-  const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
-  EXPECT_NEAR(moved, 400.0, 25.0);
+  EXPECT_NEAR(pushedDistance(w, p, makePilotRequest(msg::PilotRequest::kPushTarget, 32), 400.0), 400.0, 25.0);
+  EXPECT_LT(w.max_range_after_push, 620.0);
 }
 
 TEST(PilotMachine, ABoxPushedOutOfSightIsWalkedNearerToModelTheStrokesEnd) {
@@ -662,13 +661,8 @@ TEST(PilotMachine, ABoxPushedOutOfSightIsWalkedNearerToModelTheStrokesEnd) {
   Pilot p;
   msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 33);
   r.push_angle_rad = 3.14159265f;   // away from the robot: no walk around the box first
-  r.push_distance_mm = 400.0f;
-  const Box start = w.box;
-  ASSERT_EQ(w.run(p, 600.0, &r), 1);
-  EXPECT_EQ(w.events[0].result, msg::PilotEvent::kSuccess) << w.events[0].text;
+  EXPECT_NEAR(pushedDistance(w, p, r, 400.0), 400.0, 25.0);
   EXPECT_EQ(w.scans, 0) << "scanned for a box it knew was ahead";
-  const double moved = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
-  EXPECT_NEAR(moved, 400.0, 25.0);
 }
 
 TEST(PilotMachine, StuckBoxFailsWithReason) {

@@ -211,8 +211,6 @@ TrialResult runTrial(const TrialSpec& spec, bool record_path) {
   // The Pilot's belief of the box in the world (its odometry frame starts as the world's).
   const auto believedBox = [&pilot] { return pilot.worldFromOdom() * pilot.box().pose; };
   BeliefAttribution attribution;
-  int attributed_cycles = -1;
-  bool touched_since = false;
   for (int i = 0; i < steps && !ended; ++i) {
     now += static_cast<std::uint64_t>(kDt * 1e6);
     w.allowFaults(pilot.phase() == Pilot::Phase::kApproach);
@@ -221,17 +219,8 @@ TrialResult runTrial(const TrialSpec& spec, bool record_path) {
     if (!push_began && pilot.phase() == Pilot::Phase::kPush) {
       push_began = true;
       if (req.kind == msg::PilotRequest::kPushTarget) res.box_start = w.trueBox();
-      if (pilot.haveBox()) {
-        attribution.start(believedBox(), w.trueBox().pose);
-        attributed_cycles = pilot.cycles();
-      }
     }
-    touched_since = touched_since || w.touching();
-    if (attribution.started() && pilot.cycles() != attributed_cycles) {
-      attributed_cycles = pilot.cycles();
-      attribution.decision(touched_since, believedBox(), w.trueBox().pose);
-      touched_since = false;
-    }
+    attribution.step(push_began && pilot.haveBox(), pilot.cycles(), w.touching(), believedBox(), w.trueBox().pose);
     pilot.onOdometry(w.odometry());
     pilot.onWaypointStatus(w.status());
     msg::TargetModel m;
@@ -253,14 +242,7 @@ TrialResult runTrial(const TrialSpec& spec, bool record_path) {
     if (pilot.popEvent(&ev)) ended = true;
   }
   res.time_s = w.time_s();
-  if (attribution.started()) {
-    attribution.decision(touched_since, believedBox(), w.trueBox().pose);
-    res.strokes = attribution.strokes();
-    res.stroke_err_mm = attribution.strokeMm();
-    res.stroke_err_deg = attribution.strokeRad() * kDeg;
-    res.stand_err_mm = attribution.standMm();
-    res.stand_err_deg = attribution.standRad() * kDeg;
-  }
+  attribution.finish(believedBox(), w.trueBox().pose, &res);
   if (record_path) res.path.push_back({w.time_s(), w.trueRobot(), w.trueBox().pose, 0});
   TrialOutcome out;
   out.ended = ended;
@@ -423,6 +405,30 @@ void BeliefAttribution::decision(bool touched_since, const Pose& believed, const
   }
   last_mm_ = mm;
   last_rad_ = rad;
+}
+
+void BeliefAttribution::step(bool pushing, int cycles, bool touching, const Pose& believed, const Pose& truth) {
+  if (!started_) {
+    if (!pushing) return;
+    start(believed, truth);
+    cycles_ = cycles;
+  }
+  touched_since_ = touched_since_ || touching;
+  if (cycles == cycles_) return;
+  cycles_ = cycles;
+  decision(touched_since_, believed, truth);
+  touched_since_ = false;
+}
+
+void BeliefAttribution::finish(const Pose& believed, const Pose& truth, TrialResult* r) {
+  if (!started_) return;
+  decision(touched_since_, believed, truth);
+  touched_since_ = false;
+  r->strokes = strokes_;
+  r->stroke_err_mm = stroke_mm_;
+  r->stroke_err_deg = stroke_rad_ * kDeg;
+  r->stand_err_mm = stand_mm_;
+  r->stand_err_deg = stand_rad_ * kDeg;
 }
 
 std::string serializeResult(const TrialResult& r) {

@@ -103,6 +103,14 @@ class BeliefAttribution {
   void start(const Pose& believed, const Pose& truth);
   bool started() const { return started_; }
   void decision(bool touched_since, const Pose& believed, const Pose& truth);
+  // A trial's runner calls this each step: the push begins with the first
+  // step pushing (the Pilot's push phase, with a box); then each change of
+  // the Pilot's cycle count is a decision, a stroke's when the robot touched
+  // the box since the one before.
+  void step(bool pushing, int cycles, bool touching, const Pose& believed, const Pose& truth);
+  // At the trial's end: the last decision, and the split into r (r->strokes
+  // stays -1 when no push began).
+  void finish(const Pose& believed, const Pose& truth, TrialResult* r);
   int strokes() const { return strokes_; }
   double strokeMm() const { return stroke_mm_; }
   double strokeRad() const { return stroke_rad_; }
@@ -113,6 +121,8 @@ class BeliefAttribution {
   bool started_ = false;
   Pose believed0_, truth0_;
   double last_mm_ = 0.0, last_rad_ = 0.0;
+  int cycles_ = -1;              // the Pilot's cycle count at the last decision (step)
+  bool touched_since_ = false;   // ... and whether the robot touched the box since
   int strokes_ = 0;
   double stroke_mm_ = 0.0, stroke_rad_ = 0.0, stand_mm_ = 0.0, stand_rad_ = 0.0;
 };

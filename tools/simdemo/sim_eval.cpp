@@ -191,8 +191,6 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
   };
   int last_phase = -1, last_state = -1, last_cycles = -1;
   eval::BeliefAttribution attribution;
-  int attributed_cycles = -1;
-  bool touched_since = false;
   double max_tilt = 0;   // the box's up axis from vertical, the most it reached (rad)
   std::uint64_t contacts_seen = 0;
   const double budget = kRequestAtS + (spec.request.time_limit_s > 0 ? spec.request.time_limit_s : 180.0) + kHungMarginS;
@@ -214,18 +212,8 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
     if (!push_began && ph == Phase::kPush) {
       push_began = true;
       if (spec.request.kind == msg::PilotRequest::kPushTarget) out.box_start = trueBox(s, spec);
-      if (pilot.haveBox()) {
-        attribution.start(believedBox(), trueBox(s, spec).pose);
-        attributed_cycles = pilot.cycles();
-        touched_since = false;
-      }
     }
-    touched_since = touched_since || touch;
-    if (attribution.started() && pilot.cycles() != attributed_cycles) {
-      attributed_cycles = pilot.cycles();
-      attribution.decision(touched_since, believedBox(), trueBox(s, spec).pose);
-      touched_since = false;
-    }
+    attribution.step(push_began && pilot.haveBox(), pilot.cycles(), touch, believedBox(), trueBox(s, spec).pose);
     // Faults that depend on the phase: the nudge a while into the approach.
     if (ph == Phase::kApproach && approach_from < 0) approach_from = t;
     if (w.nudge_at_s >= 0 && !nudged && approach_from >= 0 && t >= approach_from + w.nudge_at_s) {
@@ -329,14 +317,7 @@ eval::TrialResult runSimTrial(const eval::TrialSpec& spec, bool record_path, con
       res.belief_err_mm = std::hypot(bb.x - out.box_end.pose.x, bb.y - out.box_end.pose.y);
       res.belief_err_deg = dth * 57.29577951308232;
     }
-    if (attribution.started()) {
-      attribution.decision(touched_since, believedBox(), out.box_end.pose);
-      res.strokes = attribution.strokes();
-      res.stroke_err_mm = attribution.strokeMm();
-      res.stroke_err_deg = attribution.strokeRad() * 57.29577951308232;
-      res.stand_err_mm = attribution.standMm();
-      res.stand_err_deg = attribution.standRad() * 57.29577951308232;
-    }
+    attribution.finish(believedBox(), out.box_end.pose, &res);
   }
   res.time_s = s.timeS() - kRequestAtS;
   if (record_path) res.path.push_back({s.timeS(), out.robot_end, out.box_end.pose, 0});
