@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tools/cli/command.h"
+#include "tools/eval/compare.h"
 #include "tools/eval/eval.h"
 #include "tools/simdemo/sim_eval.h"
 
@@ -18,8 +19,9 @@ void usage(FILE* f) {
                "usage: hakobu eval --suite goto|push|pushto|faults [--trials N] [--seed S] [--world sim|plan]\n"
                "                   [--jobs N] [--report DIR] [--json] [--shadows] [--legged]\n"
                "       hakobu eval --suite S --seed S --trial I [--log FILE.hlog] [--world sim|plan]\n"
+               "       hakobu eval --compare A B\n"
                "Randomised closed-loop trials of the Pilot: prints a results table (or, with --json, one\n"
-               "JSON object) and with --report writes DIR/report.md, trajectories.png, errors.png.\n"
+               "JSON object) and with --report writes DIR/report.md, trials.csv, trajectories.png, errors.png.\n"
                "  --world sim   (default) the MuJoCo simulator in kinematic mode, closed loop through\n"
                "                Vision, Cognition (the Pilot) and Locomotion; judged from its ground truth\n"
                "  --world plan  the plan-level 2-D world (tools/eval/plan_world.h): fast planner tests\n"
@@ -34,6 +36,9 @@ void usage(FILE* f) {
                "                tell planner failures from odometry drift)\n"
                "  --shadows     sim: the sun casts shadows (twice the render cost; off by default)\n"
                "  --legged      the simulator's legged mode (the walk engine drives the legs physically; a fall fails the trial)\n"
+               "  --compare A B  two runs of one suite and seed (report directories or their trials.csv):\n"
+               "                their success rates with 95 %% intervals, the trials that went the other\n"
+               "                way, and whether that split is chance (McNemar's exact test)\n"
                "Defaults: --trials 200 --seed 1 --world sim --jobs 1.\n");
 }
 
@@ -72,11 +77,28 @@ void printTrial(const hakobu::eval::TrialSpec& spec, const hakobu::eval::TrialRe
                 r.stroke_err_mm, r.stroke_err_deg, r.strokes, r.strokes == 1 ? "" : "s", r.stand_err_mm, r.stand_err_deg);
 }
 
+int runCompare(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "hakobu eval: --compare takes two runs (report directories or trials.csv files) and nothing else\n");
+    return 2;
+  }
+  hakobu::eval::TrialsFile a, b;
+  std::string error, text;
+  if (!hakobu::eval::readTrials(argv[2], &a, &error) || !hakobu::eval::readTrials(argv[3], &b, &error) ||
+      !hakobu::eval::compareTrials(a, b, &text, &error)) {
+    std::fprintf(stderr, "hakobu eval --compare: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("%s", text.c_str());
+  return 0;
+}
+
 int runEval(int argc, char** argv) {
   if (hakobu::cli::wantsHelp(argc, argv)) {
     usage(stdout);
     return 0;
   }
+  if (argc >= 2 && std::strcmp(argv[1], "--compare") == 0) return runCompare(argc, argv);
   hakobu::eval::SuiteOptions o;
   hakobu::simdemo::SimEvalOptions so;
   bool have_suite = false, json = false;
@@ -162,6 +184,9 @@ int runEval(int argc, char** argv) {
       report = v;
     } else if (a == "--json") {
       json = true;
+    } else if (a == "--compare") {
+      std::fprintf(stderr, "hakobu eval: --compare stands alone: hakobu eval --compare A B\n");
+      return 2;
     } else {
       std::fprintf(stderr, "hakobu eval: unknown argument '%s'\n", a.c_str());
       usage(stderr);

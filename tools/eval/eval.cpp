@@ -1,5 +1,7 @@
 #include "tools/eval/eval.h"
 
+#include "tools/eval/compare.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -707,6 +709,12 @@ std::string resultsTable(const SuiteResult& r) {
                 r.err_deg_median, r.err_deg_p95, r.time_median_s, r.time_p95_s, r.cycles_median,
                 r.contacts_during_approach, r.hung);
   o << line;
+  {
+    const Interval ci = wilsonInterval(r.successes, r.trials);
+    std::snprintf(line, sizeof line, "success %d of %d: 95 %% interval %.1f-%.1f %%\n", r.successes, r.trials,
+                  100.0 * ci.lo, 100.0 * ci.hi);
+    o << line;
+  }
   if (!r.failures.empty()) {
     o << "failures:";
     for (const auto& f : r.failures) o << " " << f.first << "=" << f.second;
@@ -744,13 +752,14 @@ std::string resultsTable(const SuiteResult& r) {
 
 std::string resultsJson(const SuiteResult& r) {
   std::ostringstream o;
+  const Interval ci = wilsonInterval(r.successes, r.trials);
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "{\"suite\":\"%s\",\"trials\":%d,\"success_rate\":%.4f,\"error_mm\":{\"median\":%.2f,\"p95\":%.2f},"
                 "\"error_deg\":{\"median\":%.3f,\"p95\":%.3f},\"contacts_during_approach\":%d,\"hung\":%d,"
-                "\"failures\":{",
+                "\"success_ci95\":[%.4f,%.4f],\"failures\":{",
                 suiteName(r.suite), r.trials, r.success_rate, r.err_mm_median, r.err_mm_p95, r.err_deg_median,
-                r.err_deg_p95, r.contacts_during_approach, r.hung);
+                r.err_deg_p95, r.contacts_during_approach, r.hung, ci.lo, ci.hi);
   o << buf;
   bool first = true;
   for (const auto& f : r.failures) {

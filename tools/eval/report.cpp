@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "tools/eval/compare.h"
 #include "tools/eval/eval.h"
 
 namespace hakobu::eval {
@@ -245,6 +246,14 @@ bool writeReport(const SuiteResult& r, const SuiteOptions& o, const std::string&
       return false;
     }
   }
+  {
+    std::ofstream csv(dir + "/trials.csv");
+    csv << trialsCsv(r, o);
+    if (!csv) {
+      *error = dir + "/trials.csv: cannot write";
+      return false;
+    }
+  }
   std::ofstream md(dir + "/report.md");
   if (!md) {
     *error = dir + "/report.md: cannot write";
@@ -259,6 +268,8 @@ bool writeReport(const SuiteResult& r, const SuiteOptions& o, const std::string&
        << "`\n\n";
   md << "```\n" << resultsTable(r) << "```\n\n";
   md << "JSON (`--json`): `" << resultsJson(r) << "`\n\n";
+  md << "Every trial's outcome is in `trials.csv`; `hakobu eval --compare OTHER_DIR " << dir
+     << "` tells a change of the success rate from chance, trial by trial (same suite and seed).\n\n";
   // Failures by reason, with trials to rerun one at a time.
   std::map<std::string, std::vector<int>> by_reason;
   for (const TrialResult& t : r.results)
