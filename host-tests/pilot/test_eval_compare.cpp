@@ -213,5 +213,37 @@ TEST(EvalCompare, ALopsidedSplitIsReportedAsUnlikelyByChance) {
   EXPECT_NE(text.find("unlikely by chance"), std::string::npos) << text;
 }
 
+TEST(EvalCompare, TheFinalErrorsAndTheBeliefSplitAreComparedTrialByTrial) {
+  // The same outcomes, but B ends 1 mm nearer in eight trials and 1 mm
+  // farther in two; its strokes' belief error is half A's.
+  const TempDir ta, tb;
+  const std::string a = ta, b = tb;
+  SuiteResult ra, rb;
+  ra.suite = rb.suite = Suite::kPush;
+  SuiteOptions o;
+  o.seed = 4;
+  for (int i = 0; i < 10; ++i) {
+    TrialResult x = trial(i, true, "", "pushed");
+    TrialResult y = x;
+    y.error_mm = x.error_mm + (i < 8 ? -1.0 : 1.0);
+    y.stroke_err_mm = 0.5 * x.stroke_err_mm;
+    ra.results.push_back(x);
+    rb.results.push_back(y);
+  }
+  rb.results[9].error_mm = std::nan("");   // no number: left out
+  writeFile(a + "/trials.csv", trialsCsv(ra, o));
+  writeFile(b + "/trials.csv", trialsCsv(rb, o));
+  TrialsFile fa, fb;
+  std::string error, text;
+  ASSERT_TRUE(readTrials(a, &fa, &error)) << error;
+  ASSERT_TRUE(readTrials(b, &fb, &error)) << error;
+  ASSERT_TRUE(compareTrials(fa, fb, &text, &error)) << error;
+  EXPECT_NE(text.find("position median -1.00 mm, B nearer in 8 and A in 1 of 9 (sign test p = 0.0391)"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("angle median +0.00 deg, B nearer in 0 and A in 0 of 10 (sign test p = 1)"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("strokes 7 mm, 0.0 deg -> 4 mm, 0.0 deg"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace hakobu::eval

@@ -106,6 +106,64 @@ std::string trialList(const std::vector<int>& v) {
   return o.str();
 }
 
+// The final errors trial by trial: the median of B - A and a sign test on
+// which run ended nearer (ties and trials without a number left out); a
+// change shows in these long before the success rate moves.  Then the
+// believed push's error split, RMS over the trials that pushed in both.
+std::string pairedErrors(const std::vector<const TrialRow*>& ra, const std::vector<const TrialRow*>& rb) {
+  std::ostringstream o;
+  const char* names[2] = {"position", "angle"};
+  const char* units[2] = {"mm", "deg"};
+  o << "final error, trial by trial (B - A):";
+  for (int k = 0; k < 2; ++k) {
+    std::vector<double> d;
+    int b_nearer = 0, a_nearer = 0;
+    for (std::size_t i = 0; i < ra.size(); ++i) {
+      const double ea = k == 0 ? ra[i]->error_mm : ra[i]->error_deg, eb = k == 0 ? rb[i]->error_mm : rb[i]->error_deg;
+      if (!std::isfinite(ea) || !std::isfinite(eb)) continue;
+      d.push_back(eb - ea);
+      if (eb < ea) ++b_nearer;
+      else if (ea < eb) ++a_nearer;
+    }
+    char b[200];
+    if (d.empty()) {
+      std::snprintf(b, sizeof b, "%s no trial with a number in both", k ? ";" : "");
+    } else {
+      std::sort(d.begin(), d.end());
+      const std::size_t n = d.size();
+      const double median = n % 2 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
+      std::snprintf(b, sizeof b, "%s %s median %+.2f %s, B nearer in %d and A in %d of %zu (sign test p = %.3g)",
+                    k ? ";" : "", names[k], median, units[k], b_nearer, a_nearer, n, mcnemarExactP(b_nearer, a_nearer));
+    }
+    o << b;
+  }
+  o << "\n";
+  double s[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
+  int n = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    if (ra[i]->strokes < 0 || rb[i]->strokes < 0) continue;
+    ++n;
+    const TrialRow* t[2] = {ra[i], rb[i]};
+    for (int j = 0; j < 2; ++j) {
+      s[j][0] += t[j]->stroke_err_mm * t[j]->stroke_err_mm;
+      s[j][1] += t[j]->stroke_err_deg * t[j]->stroke_err_deg;
+      s[j][2] += t[j]->stand_err_mm * t[j]->stand_err_mm;
+      s[j][3] += t[j]->stand_err_deg * t[j]->stand_err_deg;
+    }
+  }
+  if (n > 0) {
+    auto rms = [n](double v) { return std::sqrt(v / n); };
+    char b[260];
+    std::snprintf(b, sizeof b,
+                  "the believed push's error, RMS over the %d trials that pushed in both (A -> B): strokes %.0f mm, "
+                  "%.1f deg -> %.0f mm, %.1f deg; while the box stood %.0f mm, %.1f deg -> %.0f mm, %.1f deg\n",
+                  n, rms(s[0][0]), rms(s[0][1]), rms(s[1][0]), rms(s[1][1]), rms(s[0][2]), rms(s[0][3]), rms(s[1][2]),
+                  rms(s[1][3]));
+    o << b;
+  }
+  return o.str();
+}
+
 }  // namespace
 
 Interval wilsonInterval(int k, int n, double z) {
@@ -283,6 +341,7 @@ bool compareTrials(const TrialsFile& a, const TrialsFile& b, std::string* text, 
                            : "a split this uneven comes by chance often; not evidence of a change");
   }
   o << line;
+  o << pairedErrors(ra, rb);
   *text = o.str();
   return true;
 }
