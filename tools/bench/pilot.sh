@@ -3,7 +3,7 @@
 # (hakobu eval) in the MuJoCo simulator (kinematic mode, the default world),
 # and in the plan-level world for the planner alone; prints the results
 # tables and writes build/bench/pilot.json (one object per suite, sim world)
-# and build/bench/pilot-SUITE/ (report.md, trajectories.png, errors.png).
+# and build/bench/pilot-SUITE/ (report.md, trials.csv, trajectories.png, errors.png).
 # The full runs quoted in issue 8 use --trials 200 (see README).
 # Usage: tools/bench/pilot.sh BUILD_DIR MIPS_DIR
 #   PILOT_BENCH_TRIALS   MuJoCo trials per suite (default 10: about 3.5 min CPU in all; pushto trials cost most)

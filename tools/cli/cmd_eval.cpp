@@ -38,7 +38,8 @@ void usage(FILE* f) {
                "  --legged      the simulator's legged mode (the walk engine drives the legs physically; a fall fails the trial)\n"
                "  --compare A B  two runs of one suite and seed (report directories or their trials.csv):\n"
                "                their success rates with 95 %% intervals, the trials that went the other\n"
-               "                way, and whether that split is chance (McNemar's exact test)\n"
+               "                way, whether that split is chance (McNemar's exact test), the final errors\n"
+               "                trial by trial (sign test) and both runs' belief split\n"
                "Defaults: --trials 200 --seed 1 --world sim --jobs 1.\n");
 }
 
