@@ -129,11 +129,9 @@ std::string pairedErrors(const std::vector<const TrialRow*>& ra, const std::vect
     if (d.empty()) {
       std::snprintf(b, sizeof b, "%s no trial with a number in both", k ? ";" : "");
     } else {
-      std::sort(d.begin(), d.end());
-      const std::size_t n = d.size();
-      const double median = n % 2 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
       std::snprintf(b, sizeof b, "%s %s median %+.2f %s, B nearer in %d and A in %d of %zu (sign test p = %.3g)",
-                    k ? ";" : "", names[k], median, units[k], b_nearer, a_nearer, n, mcnemarExactP(b_nearer, a_nearer));
+                    k ? ";" : "", names[k], percentile(d, 0.5), units[k], b_nearer, a_nearer, d.size(),
+                    mcnemarExactP(b_nearer, a_nearer));
     }
     o << b;
   }
