@@ -218,6 +218,7 @@ bool Pilot::request(const msg::PilotRequest& r, std::uint64_t now_us) {
   line_shift_mm_ = 0.0;
   last_turn_ratio_ = 1.0;
   pose_aligns_ = 0;
+  corridor_steps_ = 0;
   complete_waits_ = 0;
   suspect_waits_ = 0;
   stroke_count_for_shift_ = 0;
@@ -1141,13 +1142,22 @@ void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, const PushRe
   // Behind the face on its line, roughly: a short placing walk does the rest.
   const bool corridor = along < -(at_face + 20.0) && along > -(at_face + standoff + 150.0) &&
                         std::fabs(lateral) < 100.0 && std::fabs(heading_err) < 0.35;
+  // A push start in its corridor that the approach does not reach in a few
+  // steps is a model that moves with the viewpoint: seen from beyond a short
+  // face's end, a step of 55 mm to one side turned it 8 deg the other way
+  // (MuJoCo push trial 194, seed 1, --walk-noise 0: the robot walked to and
+  // fro for 180 s and never pushed; trial 105 likewise for 150 s).  The
+  // placing walks, twice at most, take it from here.
+  if (!pushing_ && corridor && corridor_steps_ >= tune_.corridor_steps) pushing_ = true;
   if (!pushing_ || !corridor) {
     pushing_ = false;
     pose_aligns_ = 0;
+    corridor_steps_ = corridor ? corridor_steps_ + 1 : 0;
     const pilot::GotoParams gp = gotoParams(start, alpha, tune_.push_start_mm, tune_.push_start_rad);
     if (!approachStep(box_, gp, now)) return;
     pushing_ = true;
   }
+  corridor_steps_ = 0;
   // Placed exactly (heading, line, standoff) by a walk of its own while the
   // box still stands: its error is the landmark's to correct, not the
   // stroke's.  Twice at most in a row; the stroke takes what is left.

@@ -55,6 +55,7 @@ struct PilotTuning {
   double arrive_rad = 0.05;            // goto: heading tolerance (rad)
   double push_start_mm = 30.0;         // push: start pose tolerance (mm)
   double push_start_rad = 0.08;
+  int corridor_steps = 3;              // push: approach steps in the start's corridor before the placing walks
   double standoff_mm = msg::kPilotDefaultStandoffMm;   // chest to face at a push start (mm)
   double pose_tolerance_mm = 25.0;     // PushToPose: stop within (mm)
   double pose_tolerance_rad = 0.06;    // (rad)
@@ -372,6 +373,7 @@ class Pilot {
   // first decision sees pose_request_us_ != start_us_.
   std::uint64_t pose_request_us_ = ~std::uint64_t{0};
   int pose_aligns_ = 0;              // placing walks in a row before a stroke
+  int corridor_steps_ = 0;           // approach steps in a row to a push start already in its corridor
   int complete_waits_ = 0;           // looks again for a model missing points, around a stroke
   int suspect_waits_ = 0;            // looks again at a stroke's end for a model that does not fit
   double pose_var_mm2_ = 0.0;        // the belief's variance from the strokes so far (mm^2)

@@ -65,6 +65,11 @@ struct ExactWorld {
   // far_heading_rad, as MuJoCo views of a box top seen at a grazing angle
   // are turned 2-3 deg, the same way for a while.
   double far_from_mm = -1.0, far_heading_rad = 0.0;
+  // Views from off the box's -x axis (the robot's bearing from its centre
+  // more than 0.01 rad off it) turn the box's heading by view_sway_rad,
+  // toward the robot's side, as MuJoCo views along a box from beyond the
+  // end of a face turn with the viewpoint.
+  double view_sway_rad = 0.0;
   // Views with the box centre farther than far_cut_from_mm report it 40 %
   // short, as a far end lost in a distant view does.
   double far_cut_from_mm = -1.0;
@@ -196,6 +201,11 @@ struct ExactWorld {
           --odd_views;
           const Vec2 c = b.pose.transform(odd_shift);
           b.pose = Pose(c.x(), c.y(), b.pose.theta);
+        }
+        if (view_sway_rad != 0.0) {
+          const Vec2 rel = box.pose.inverseTransform(Vec2(robot.x, robot.y));
+          const double off = std::atan2(rel.y(), -rel.x());
+          if (std::fabs(off) > 0.01) b.pose = Pose(b.pose.x, b.pose.y, b.pose.theta + (off > 0.0 ? 1.0 : -1.0) * view_sway_rad);
         }
         b.pose = odom_from_world * b.pose;
         m.x_mm = static_cast<float>(b.pose.x);
@@ -516,6 +526,51 @@ TEST(PilotMachine, PushStrokesRunOutAndBackFromTheModellingRange) {
   // Back off the face after every stroke: the chest never stays at it.
   EXPECT_GE(w.min_gap_after_push, tune.standoff_mm);
   EXPECT_GE(std::hypot(w.box.pose.x - w.robot.x, w.box.pose.y - w.robot.y), tune.model_range_mm - 45.0);
+}
+
+// MuJoCo push trial 194 (seed 1, --walk-noise 0): seen from beyond the end
+// of a short face, the box's heading turned with the viewpoint (a step of 55 mm
+// to one side turned it 8 deg the other way), so each approach to the push
+// start placed the start on the other side of the robot, and the robot
+// walked to and fro until the time ran out.  Once in the start's corridor
+// and not there after a few steps, the placing walks take over and the
+// stroke goes.
+TEST(PilotMachine, AStartThatMovesWithTheViewpointDoesNotHoldThePushBack) {
+  // The views' heading is 0.1 rad off to either side, so the push's
+  // belief turns as the robot moves; what counts here is that it pushes.
+  const auto run = [](int corridor_steps, int* queues, double* moved_mm) {
+    ExactWorld w;
+    w.box.pose = Pose(600.0, 100.0, 0.5);
+    w.box.size_x_mm = 100.0;
+    w.box.size_y_mm = 160.0;
+    w.view_sway_rad = 0.1;
+    // Behind the box, 60 mm off its centre line, facing along it.
+    const Vec2 s = w.box.pose.transform(Vec2(-350.0, 60.0));
+    w.robot = Pose(s.x(), s.y(), w.box.pose.theta);
+    const Box start = w.box;
+    PilotTuning t;
+    t.corridor_steps = corridor_steps;
+    Pilot p(t);
+    msg::PilotRequest r = makePilotRequest(msg::PilotRequest::kPushTarget, 31);
+    r.push_angle_rad = 0.0f;
+    r.push_distance_mm = 200.0f;
+    r.time_limit_s = 120.0f;
+    w.run(p, 150.0, &r);
+    *queues = w.push_queues;
+    *moved_mm = std::hypot(w.box.pose.x - start.pose.x, w.box.pose.y - start.pose.y);
+    return w.events.empty() ? msg::PilotEvent{} : w.events[0];
+  };
+  int queues = 0;
+  double moved = 0.0;
+  const msg::PilotEvent e = run(PilotTuning{}.corridor_steps, &queues, &moved);
+  EXPECT_NE(e.reason, msg::PilotEvent::kTimeout) << e.text;
+  EXPECT_GE(queues, 1);
+  EXPECT_NEAR(moved, 200.0, 30.0);
+  // Without the limit the approach never ends.
+  const msg::PilotEvent held = run(1000, &queues, &moved);
+  EXPECT_EQ(held.reason, msg::PilotEvent::kTimeout) << held.text;
+  EXPECT_EQ(queues, 0);
+  EXPECT_LT(moved, 1.0);
 }
 
 TEST(PilotMachine, StrokeEndSeenFromAfarIsMeasuredAgainFromNearer) {
