@@ -534,7 +534,7 @@ void Pilot::tick(std::uint64_t now) {
         if (unresolvedNearby() && unresolved_backoffs_ < 2) {
           ++unresolved_backoffs_;
           const Pose r = robotPose();
-          const double back = tune_.model_range_mm + 100.0 - std::hypot(model_.x_mm - r.x, model_.y_mm - r.y);
+          const double back = tune_.whole_view_range_mm - std::hypot(model_.x_mm - r.x, model_.y_mm - r.y);
           stepBack(clampd(back, 80.0, tune_.max_retreat_mm), now);
           return;
         }
@@ -948,7 +948,7 @@ bool Pilot::unresolvedNearby() const {
   if (!have_model_ || !have_odom_ || !model_.present || model_.resolved) return false;
   if (!finite(model_.x_mm) || !finite(model_.y_mm)) return false;
   const Pose r = robotPose();
-  return std::hypot(model_.x_mm - r.x, model_.y_mm - r.y) < tune_.model_range_mm + 50.0;
+  return std::hypot(model_.x_mm - r.x, model_.y_mm - r.y) < tune_.whole_view_range_mm - 50.0;
 }
 
 double Pilot::walkToRange() const {
@@ -1131,7 +1131,7 @@ void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, const PushRe
   // end is out of view with the chest at it), and the head never scans
   // with the chest at the box (it kicked the box in MuJoCo push trial 19).
   const double at_face = pilot::faceDepth(box_, prim.face) + fp_.front_mm;   // centre to the robot at contact
-  const double standoff = std::max(tune_.standoff_mm, tune_.model_range_mm - at_face);
+  const double standoff = std::max(tune_.stroke_gap_min_mm, tune_.model_range_mm - at_face);
   const Vec2 start = pilot::pushStart(box_, prim, fp_, standoff);
   const LineOfAction line = pilot::lineOfAction(box_, start, alpha);
   const Pose r = robotPose();
@@ -1189,14 +1189,15 @@ void Pilot::pushStroke(const PushPrimitive& prim, double travel_mm, const PushRe
   // (MuJoCo push trial 44, seed 1: the first stroke from a 421 x 94 mm
   // model of a 274 x 100 mm box).  Look again first, from the modelling
   // range; then from farther back, where a long face fits the view (trial
-  // 14: a 299 mm face 370 mm away stayed cut at both ends).
+  // 14: a 299 mm face 370 mm away stayed cut at both ends; from 450 mm it
+  // was whole).
   if (model_.missing != 0 && complete_waits_ < 3) {
     ++complete_waits_;
     const double dist = std::hypot(box_.pose.x - r.x, box_.pose.y - r.y);
-    if (dist < tune_.model_range_mm - 40.0)
+    if (complete_waits_ == 2)
+      stepBack(clampd(tune_.whole_view_range_mm - dist, 40.0, tune_.max_retreat_mm), now);
+    else if (dist < tune_.model_range_mm - 40.0)
       stepBack(clampd(tune_.model_range_mm - dist, 40.0, tune_.max_retreat_mm), now);
-    else if (complete_waits_ == 2)
-      stepBack(std::min(100.0, tune_.max_retreat_mm), now);
     else
       modelAgain(now);
     return;

@@ -60,14 +60,29 @@ struct PilotTuning {
   double pose_tolerance_mm = 25.0;     // PushToPose: stop within (mm)
   double pose_tolerance_rad = 0.06;    // (rad)
   // Pushing under visual feedback: models taken with the chest at the box
-  // can be poor (the camera sees one face, near its minimum range).  After
-  // a stroke, a model that does not fit the box's size or what the push can
-  // have done is not believed: the robot steps back until the box centre is
-  // this far away and models again; the stroke is measured from there (mm).
-  double model_range_mm = 350.0;
+  // can be poor (the camera sees one face, near its minimum range).  A
+  // stroke starts with the box centre this far away (the chest at least
+  // stroke_gap_min_mm from the face) and walks back there; after it, a
+  // model that does not fit the box's size or what the push can have done
+  // is not believed: the robot steps back to this range and models again
+  // (mm).  Nearer measures a stroke better: the walk out to the face and
+  // back is shorter, and less of the walk's gain error is left when it has
+  // returned (MuJoCo push 200, 350 -> 290 mm with the gap floor: seed 1
+  // 91.5 -> 94.0 %, seed 2 92.5 -> 95.0 %).
+  double model_range_mm = 290.0;
   double max_retreat_mm = 200.0;       // at most this far back after a stroke (mm)
+  // From 60 mm the model of a long box up close was off enough that the
+  // walk to the start touched it (MuJoCo push trial 22, seed 1): approach
+  // contacts in push 200, seeds 1 + 2, were 50 with a 60 mm floor, 24 with
+  // this one, 13 from 350 mm (mm).
+  double stroke_gap_min_mm = 100.0;
+  // A model still missing points at a push start is looked at again from
+  // the modelling range, then from this far (the box centre; mm), where a
+  // long face fits the view.  A model whose orientation stays unresolved
+  // with the box nearer than this less 50 mm is looked at from here too.
+  double whole_view_range_mm = 450.0;
   // A stroke ends where it began, so the box is modelled from its travel
-  // farther than the modelling range (about 550 mm), where the box top is
+  // farther than the modelling range (about 500 mm), where the box top is
   // seen at a grazing angle and a model's heading is 2-3 deg off.  The
   // first complete model from at least relink_nearer_mm nearer (the next
   // placing walk's) measures the stroke's end again, through the odometry
