@@ -56,7 +56,7 @@ struct PilotTuning {
   double push_start_mm = 30.0;         // push: start pose tolerance (mm)
   double push_start_rad = 0.08;
   int corridor_steps = 3;              // push: approach steps in the start's corridor before the placing walks
-  double standoff_mm = msg::kPilotDefaultStandoffMm;   // chest to face at a push start (mm)
+  double standoff_mm = msg::kPilotDefaultStandoffMm;   // chest to face at GotoTarget's default goal (mm)
   double pose_tolerance_mm = 25.0;     // PushToPose: stop within (mm)
   double pose_tolerance_rad = 0.06;    // (rad)
   // Pushing under visual feedback: models taken with the chest at the box
