@@ -205,7 +205,8 @@ struct ExactWorld {
         if (view_sway_rad != 0.0) {
           const Vec2 rel = box.pose.inverseTransform(Vec2(robot.x, robot.y));
           const double off = std::atan2(rel.y(), -rel.x());
-          if (std::fabs(off) > 0.01) b.pose = Pose(b.pose.x, b.pose.y, b.pose.theta + (off > 0.0 ? 1.0 : -1.0) * view_sway_rad);
+          const double sway = std::fabs(off) > 0.01 ? std::copysign(view_sway_rad, off) : 0.0;
+          b.pose = Pose(b.pose.x, b.pose.y, b.pose.theta + sway);
         }
         b.pose = odom_from_world * b.pose;
         m.x_mm = static_cast<float>(b.pose.x);
@@ -573,9 +574,9 @@ TEST(PilotMachine, AStartThatMovesWithTheViewpointDoesNotHoldThePushBack) {
 }
 
 TEST(PilotMachine, AStrokeAlongALongBoxStartsWithTheChestClearOfTheFace) {
-  // The modelling range less a long box's half length leaves the chest
-  // 30 mm from the face; the stroke starts at the floor instead (MuJoCo
-  // push trial 22, seed 1: the walk to a 60 mm start touched the box).
+  // The modelling range less the chest's reach to a long box's face leaves
+  // no gap at all (290 - 320 mm); the stroke starts at the floor instead
+  // (MuJoCo push trial 22, seed 1: the walk to a 60 mm start touched the box).
   ExactWorld w = frontOfBox();
   Pilot p;
   const PilotTuning tune;
@@ -593,7 +594,7 @@ TEST(PilotMachine, AStrokeAlongALongBoxStartsWithTheChestClearOfTheFace) {
 
 TEST(PilotMachine, StrokeEndSeenFromAfarIsMeasuredAgainFromNearer) {
   // MuJoCo push trial 1 (seed 1): each stroke walks back to where it began,
-  // so its end is modelled with the box about 550 mm away, where the box
+  // so its end is modelled with the box about 500 mm away, where the box
   // top is seen at a grazing angle and the model's heading was 2.5-3.3 deg
   // off, the same way each time; the belief took it all (7 deg off after
   // three strokes) and the Pilot claimed a failure the box had not made.
